@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(dynavoid VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Real-time identification and avoidance of static and dynamic obstacles for quadrotors")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(DYNAVOID_BUILD_TESTS "Build the unit and multi-process tests" ON)
+option(DYNAVOID_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+# Warnings apply to our code only (generated DDS code is built without them).
+set(DYNAVOID_WARNINGS -Wall -Wextra)
+
+include(GNUInstallDirs)
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+if(DYNAVOID_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(DYNAVOID_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Helper: a component core library or node library with our warnings.
+function(dynavoid_warnings target)
+  target_compile_options(${target} PRIVATE ${DYNAVOID_WARNINGS})
+endfunction()
+
+add_subdirectory(idl)
+
+# Every component and app registers itself; the order below is the dependency order.
+set(DYNAVOID_COMPONENTS common runtime sim bridge planner camera egomotion perception evaluator spy)
+foreach(c IN LISTS DYNAVOID_COMPONENTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/${c}/CMakeLists.txt)
+    add_subdirectory(components/${c})
+  endif()
+endforeach()
+
+file(GLOB DYNAVOID_APP_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/apps/*)
+foreach(d IN LISTS DYNAVOID_APP_DIRS)
+  if(EXISTS ${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
+
+if(DYNAVOID_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
