@@ -1,0 +1,5 @@
+add_executable(test_camera test_camera.cpp)
+target_link_libraries(test_camera PRIVATE dynavoid_camera_core GTest::gtest_main)
+target_compile_definitions(test_camera PRIVATE DYNAVOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+dynavoid_warnings(test_camera)
+gtest_discover_tests(test_camera)
