@@ -1,0 +1,78 @@
+// Parameters of the planner core (paper section 4 and Table 2). One struct with
+// in-class defaults, a validate() that names the failing key, and read() that reads
+// every YAML key (config/planner.yaml carries all of them with a comment each).
+#pragma once
+
+#include <string>
+
+#include "dynavoid/runtime/config.hpp"
+
+namespace dynavoid::planner {
+
+/// How obstacles are interpreted. kDynamic is the paper's method; kStatic treats every
+/// obstacle as static (velocity 0, no prediction), the paper's static baseline.
+enum class PlannerMode { kDynamic, kStatic };
+
+/// Limits of the motion-primitive solver (eq. 20), YAML mapping `solver`.
+struct SolverParams {
+  int max_evaluations = 60;     ///< NLopt objective evaluations per solve
+  double max_time_s = 0.0005;   ///< NLopt wall-time limit per solve, s
+  double xtol_rel = 1e-3;       ///< relative tolerance on t_v
+  double t_v_min = 0.02;        ///< lower bound of t_v, s
+  double t_v_max = 5.0;         ///< upper bound of t_v, s
+};
+
+/// Waypoint front-end (heuristic angular search over static obstacles), YAML `frontend`.
+struct FrontEndParams {
+  bool enabled = true;          ///< false: w_p is always the mission goal
+  double lookahead_m = 6.0;     ///< length of the tested segment / distance of w_p, m
+  double yaw_step_deg = 10.0;   ///< angular search step in yaw, deg
+  double max_yaw_deg = 90.0;    ///< largest yaw deviation from the goal direction, deg
+  double pitch_step_deg = 15.0; ///< angular search step in pitch, deg
+  double max_pitch_deg = 30.0;  ///< largest pitch deviation, deg (0: horizontal only)
+  double margin_m = 0.2;        ///< extra inflation of static boxes on top of r_safe, m
+  double w_goal = 1.0;          ///< cost weight of the angle to the goal direction
+  double w_prev = 0.5;          ///< cost weight of the angle to the previous direction
+};
+
+struct PlannerParams {
+  std::string mode = "dynamic";        ///< "dynamic" | "static"
+  double v_max = 3.0;                  ///< m/s, speed limit, |v'_des| (Algorithm 2 line 1)
+  double a_max = 6.0;                  ///< m/s^2, Table 2
+  double j_max = 20.0;                 ///< m/s^3, jerk limit (eq. 16, 20)
+  double eta1 = 10.0;                  ///< eq. 20 weight of t_v, Table 2
+  double eta2 = 6.0;                   ///< eq. 20 weight of d_trj, Table 2
+  double K = 3.0;                      ///< eq. 20 horizon factor of p_end, Table 2
+  double epsilon = 0.05;               ///< m, eq. 19 safety tolerance, Table 2
+  double r_uav = 0.25;                 ///< m, vehicle radius
+  double t_ct = 0.01;                  ///< s, controller delay (eq. 9), Table 2
+  double t_pl_fixed_s = -1.0;          ///< s, t_pl to use; < 0: measure own step time
+  int max_lag_iterations = 5;          ///< Algorithm 2 lines 13-16
+  double collision_horizon_s = 3.0;    ///< s, a pyramid counts only if reached within this
+  double obstacle_range_m = 8.0;       ///< m, obstacles farther than this are ignored
+  double obstacles_timeout_s = 0.5;    ///< s, now - obstacles stamp beyond this: stale
+  double state_timeout_s = 0.2;        ///< s, now - state stamp beyond this: stale
+  double goal_tolerance = 0.3;         ///< m, goal reached within this distance
+  double approach_decel = 2.0;         ///< m/s^2, |v'_des| <= sqrt(2 a d_goal); 0 disables
+  double escape_speed = 1.0;           ///< m/s, relative speed out of a box we are inside
+  double z_min = 0.3;                  ///< m, lowest altitude a proposal may aim at
+  bool second_level_proposals = true;  ///< project a proposal onto the pyramid it violates
+  double yaw_min_speed = 0.5;          ///< m/s, below this horizontal |v_des| yaw is held
+  SolverParams solver;
+  FrontEndParams frontend;
+
+  /// nullopt when valid, else the first problem with its key.
+  runtime::Validation validate() const;
+  /// mode as enum (valid only after validate() passed).
+  PlannerMode planner_mode() const {
+    return mode == "static" ? PlannerMode::kStatic : PlannerMode::kDynamic;
+  }
+  /// r_safe = r_uav + epsilon (eq. 19).
+  double r_safe() const { return r_uav + epsilon; }
+};
+
+/// Reads every key of PlannerParams from r (nested `solver` and `frontend` mappings are
+/// read and finished here; call r.finish() afterwards to reject unknown top-level keys).
+void read(runtime::ParamReader& r, PlannerParams& p);
+
+}  // namespace dynavoid::planner

@@ -1,0 +1,129 @@
+// Velocity planning with forbidden pyramids: paper section 4.1, Algorithm 2.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dynavoid/planner/forbidden_pyramid.hpp"
+#include "dynavoid/planner/params.hpp"
+
+namespace dynavoid::planner {
+
+/// One obstacle as the velocity planner sees it: the raw (not inflated) AABB already
+/// predicted to the planning time (eq. 10) and the velocity used for relative motion.
+struct PlannerObstacle {
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero();   ///< E, m
+  Eigen::Vector3d box_max = Eigen::Vector3d::Zero();   ///< E, m
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< v_obs, m/s (0: static)
+  bool dynamic = false;                                ///< false: treated as static
+  std::uint32_t id = 0;                                ///< track id (diagnostics)
+};
+
+struct VelocityPlanInput {
+  Eigen::Vector3d p_hat = Eigen::Vector3d::Zero();  ///< p̂_n, eq. 9
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();    ///< current velocity
+  Eigen::Vector3d a_n = Eigen::Vector3d::Zero();    ///< current acceleration
+  Eigen::Vector3d waypoint = Eigen::Vector3d::Zero();  ///< w_p
+  double speed = 0;  ///< |v'_des| (v_max, or less near the goal)
+  std::span<const PlannerObstacle> obstacles;
+};
+
+enum class VelocityStatus : std::uint8_t {
+  kFree,              ///< v'_des is safe: v_des = v'_des
+  kAvoiding,          ///< a proposal was chosen, every obstacle kept
+  kDroppedObstacles,  ///< a proposal was chosen after dropping the farthest obstacles
+  kEscaping,          ///< the vehicle is inside an inflated box, pushing out
+  kNoSafeVelocity,    ///< nothing feasible and reachable even with only the nearest threat
+};
+
+struct VelocityPlanResult {
+  Eigen::Vector3d v_des_prime = Eigen::Vector3d::Zero();  ///< v'_des (Alg. 2 line 1)
+  Eigen::Vector3d v_des = Eigen::Vector3d::Zero();        ///< planned v_des
+  VelocityStatus status = VelocityStatus::kFree;
+  bool safe = true;             ///< v_des passed the check against the kept obstacles
+  bool lag_converged = true;    ///< Alg. 2 lines 13-16 ended with a safe v_des
+  int considered = 0;           ///< obstacles given
+  int dropped = 0;              ///< farthest obstacles excluded (Alg. 2 line 6)
+  int violated = 0;             ///< pyramids violated by v'_des
+  int lag_iterations = 0;       ///< shifts by d_uav / d_obs performed
+  int candidates = 0;           ///< proposals evaluated (last selection)
+  int chosen_obstacle = -1;     ///< index (into input) of the pyramid the choice came from
+  double cost = 0;              ///< |v_des - v'_des|, m/s
+  double t_v_estimate = 0;      ///< s, last lag estimate (eq. 16 / a_max closed form)
+  Eigen::Vector3d d_uav = Eigen::Vector3d::Zero();  ///< eq. 17 of the last lag iteration
+};
+
+/// Algorithm 2 in full:
+///  1. v'_des = speed * (w_p - p̂_n) / |w_p - p̂_n|.
+///  2. Sort obstacles by distance from p̂_n to their inflated box; build a forbidden
+///     pyramid for each (r_safe = r_uav + epsilon, eq. 19).
+///  3. If v'_des - v_obs violates no pyramid: v_des = v'_des.
+///  4. Else: proposals (eq. 12-15) from every pyramid v'_des violates (and, when
+///     second_level_proposals, the projection of each proposal onto the first pyramid
+///     it violates), converted to absolute v = v_p + v_obs; reachable when |v| <= v_max
+///     (and it does not aim below z_min within the horizon); feasible for the nearest
+///     m obstacles when it violates none of them. The paper's loop "drop the last j
+///     clusters" is evaluated in one pass: each candidate's largest m is the rank of the
+///     first obstacle it violates; the choice is the largest m (fewest dropped), then the
+///     minimal cost a_c = |v - v'_des| (= |v_p - (v'_des - v_obs)|, eq. 14). The nearest
+///     obstacle violated by v'_des is never dropped; if nothing remains: kNoSafeVelocity.
+///  5. Lag compensation (Alg. 2 lines 13-16): t_v = max(eq. 16, closed-form a_max bound),
+///     J from the equality of eq. 20, p̂_n + d_uav (eq. 17), obstacles + d_obs (eq. 18),
+///     both from the ORIGINAL positions (fixed-point iteration, not accumulated); if
+///     v_des violates a shifted pyramid, re-select (step 4 with v'_des and the current
+///     v_des as references) and repeat, up to max_lag_iterations.
+/// Allocation: buffers are members, reserved once and reused.
+class VelocityPlanner {
+ public:
+  explicit VelocityPlanner(const PlannerParams& params);
+
+  VelocityPlanResult plan(const VelocityPlanInput& in);
+
+  /// Closed-form lag estimate used in step 5.
+  double estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                      const Eigen::Vector3d& v_des) const;
+
+  /// The pyramids of the last plan() at the compensated positions, in distance order.
+  std::span<const ForbiddenPyramid> pyramids() const { return base_; }
+  /// Input index of the obstacle of rank k (distance order) of the last plan().
+  int index_of_rank(int k) const { return order_[k]; }
+
+ private:
+  struct Candidate {
+    Eigen::Vector3d v;  // absolute velocity
+    double cost;
+    int max_active;     // rank of the first violated obstacle (n if none)
+    int source;         // rank of the pyramid it came from
+  };
+  struct Selection {
+    bool found = false;
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    int active = 0;
+    int source = -1;
+    double cost = 0;
+  };
+
+  void build_pyramids(std::vector<ForbiddenPyramid>& out, const Eigen::Vector3d& apex,
+                      double t_shift);
+  int first_violated(const Eigen::Vector3d& v, int limit) const;
+  bool violates(int rank, const Eigen::Vector3d& v) const;
+  bool reachable(const Eigen::Vector3d& v) const;
+  void add_candidate(const Eigen::Vector3d& v, int source, const Eigen::Vector3d& v_ref);
+  Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
+
+  PlannerParams params_;
+  Eigen::Vector3d apex_ = Eigen::Vector3d::Zero();
+  std::span<const PlannerObstacle> obs_;
+  std::vector<int> order_;           // rank -> input index
+  std::vector<double> dist_;         // input index -> distance
+  std::vector<ForbiddenPyramid> base_;       // by rank, at p̂_n (no lag shift)
+  std::vector<ForbiddenPyramid> shifted_;    // by rank, after the lag shift
+  bool use_shifted_ = false;
+  std::vector<Eigen::Vector3d> vobs_;        // by rank
+  std::vector<Candidate> cands_;
+};
+
+}  // namespace dynavoid::planner

@@ -1,0 +1,132 @@
+#include "dynavoid/planner/kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dynavoid::planner {
+
+Eigen::Vector3d compensate_position(const Eigen::Vector3d& p_n, const Eigen::Vector3d& v_n,
+                                    const Eigen::Vector3d& a_n, double tau) {
+  return p_n + tau * v_n + 0.5 * tau * tau * a_n;  // eq. 9
+}
+
+Eigen::Vector3d predict_obstacle(const Eigen::Vector3d& p_obs, const Eigen::Vector3d& v_obs,
+                                 double tau_obs) {
+  return p_obs + tau_obs * v_obs;  // eq. 10
+}
+
+Eigen::Vector3d jerk_for(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                         const Eigen::Vector3d& v_des, double t_v) {
+  return 2.0 * (v_des - v_n - a_n * t_v) / (t_v * t_v);
+}
+
+namespace {
+// Positive roots of c2 t^2 + c1 t + c0 = 0 appended to out (at most 2).
+int positive_roots(double c2, double c1, double c0, double* out) {
+  int n = 0;
+  if (std::abs(c2) < 1e-300) {
+    if (std::abs(c1) > 1e-300) {
+      const double t = -c0 / c1;
+      if (t > 0) out[n++] = t;
+    }
+    return n;
+  }
+  const double disc = c1 * c1 - 4 * c2 * c0;
+  if (disc < 0) return 0;
+  const double sq = std::sqrt(disc);
+  // Numerically stable form.
+  const double q = -0.5 * (c1 + (c1 >= 0 ? sq : -sq));
+  const double r1 = q / c2;
+  const double r2 = std::abs(q) > 1e-300 ? c0 / q : r1;
+  if (r1 > 0) out[n++] = r1;
+  if (r2 > 0 && r2 != r1) out[n++] = r2;
+  return n;
+}
+}  // namespace
+
+double lag_time_eq16(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                     const Eigen::Vector3d& v_des, double j_max) {
+  const Eigen::Vector3d dv = v_des - v_n;
+  // Per axis i: j_max t^2 = 2 |dv_i - a_i t|  <=>  j_max t^2 -/+ 2 (dv_i - a_i t) = 0.
+  double cand[12];
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    n += positive_roots(j_max, 2 * a_n[i], -2 * dv[i], cand + n);
+    n += positive_roots(j_max, -2 * a_n[i], 2 * dv[i], cand + n);
+  }
+  std::sort(cand, cand + n);
+  for (int k = 0; k < n; ++k) {
+    const double t = cand[k];
+    const double jinf = jerk_for(v_n, a_n, v_des, t).cwiseAbs().maxCoeff();
+    if (jinf <= j_max * (1 + 1e-9)) return t;
+  }
+  return 0.0;
+}
+
+double min_t_for_accel(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                       const Eigen::Vector3d& v_des, double a_max) {
+  // With s = 1/t: ||2 dv s - a||^2 <= a_max^2, a convex quadratic in s:
+  // 4|dv|^2 s^2 - 4 (dv.a) s + |a|^2 - a_max^2 <= 0.
+  const Eigen::Vector3d dv = v_des - v_n;
+  const double A = 4 * dv.squaredNorm();
+  const double B = -4 * dv.dot(a_n);
+  const double C = a_n.squaredNorm() - a_max * a_max;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (A < 1e-18) return C <= 0 ? 0.0 : inf;
+  const double disc = B * B - 4 * A * C;
+  if (disc < 0) return inf;
+  const double s2 = (-B + std::sqrt(disc)) / (2 * A);  // largest feasible s
+  if (s2 <= 0) return inf;
+  return 1.0 / s2;
+}
+
+double smallest_feasible_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                             const Eigen::Vector3d& v_des, double a_max, double j_max,
+                             double t_lo, double t_hi, bool* feasible) {
+  auto viol = [&](double t) {
+    const Eigen::Vector3d J = jerk_for(v_n, a_n, v_des, t);
+    const double va = (a_n + J * t).norm() / a_max - 1.0;
+    const double vj = J.norm() / j_max - 1.0;
+    return std::max(va, vj);
+  };
+  const double ta = min_t_for_accel(v_n, a_n, v_des, a_max);
+  double t = std::max(t_lo, std::isfinite(ta) ? ta * (1 + 1e-9) : t_lo);
+  if (t > t_hi) t = t_hi;
+  if (viol(t) <= 1e-9) {
+    if (feasible) *feasible = true;
+    return t;
+  }
+  // Geometric scan for the first feasible t, then bisection on [prev, t].
+  double prev = t, best_t = t, best_v = viol(t);
+  bool ok = false;
+  for (int k = 0; k < 200 && t < t_hi; ++k) {
+    prev = t;
+    t = std::min(t * 1.15, t_hi);
+    const double v = viol(t);
+    if (v < best_v) best_v = v, best_t = t;
+    if (v <= 1e-9) {
+      ok = true;
+      break;
+    }
+  }
+  if (!ok) {
+    if (feasible) *feasible = false;
+    return best_t;
+  }
+  double lo = prev, hi = t;
+  for (int k = 0; k < 40; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (viol(mid) <= 1e-9) hi = mid;
+    else lo = mid;
+  }
+  if (feasible) *feasible = true;
+  return hi;
+}
+
+Eigen::Vector3d displacement_eq17(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                                  const Eigen::Vector3d& jerk, double t_v) {
+  return v_n * t_v + 0.5 * a_n * t_v * t_v + jerk * t_v * t_v * t_v / 6.0;  // eq. 17
+}
+
+}  // namespace dynavoid::planner

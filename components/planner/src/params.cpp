@@ -1,0 +1,111 @@
+#include "dynavoid/planner/params.hpp"
+
+#include <cmath>
+
+namespace dynavoid::planner {
+
+using runtime::first_invalid;
+using runtime::Invalid;
+using runtime::require_non_negative;
+using runtime::require_positive;
+using runtime::require_range;
+using runtime::Validation;
+
+Validation PlannerParams::validate() const {
+  if (mode != "dynamic" && mode != "static")
+    return Invalid{"mode", "must be \"dynamic\" or \"static\" (got \"" + mode + "\")"};
+  if (auto v = first_invalid({
+          require_positive("v_max", v_max),
+          require_positive("a_max", a_max),
+          require_positive("j_max", j_max),
+          require_non_negative("eta1", eta1),
+          require_non_negative("eta2", eta2),
+          require_range("K", K, 1.0, 20.0),
+          require_positive("epsilon", epsilon),
+          require_non_negative("r_uav", r_uav),
+          require_range("t_ct", t_ct, 0.0, 1.0),
+          require_range("t_pl_fixed_s", t_pl_fixed_s, -1.0, 1.0),
+          require_range("max_lag_iterations", max_lag_iterations, 0, 100),
+          require_positive("collision_horizon_s", collision_horizon_s),
+          require_positive("obstacle_range_m", obstacle_range_m),
+          require_positive("obstacles_timeout_s", obstacles_timeout_s),
+          require_positive("state_timeout_s", state_timeout_s),
+          require_positive("goal_tolerance", goal_tolerance),
+          require_non_negative("approach_decel", approach_decel),
+          require_positive("escape_speed", escape_speed),
+          require_positive("yaw_min_speed", yaw_min_speed),
+      }))
+    return v;
+  if (eta1 == 0 && eta2 == 0) return Invalid{"eta1", "eta1 and eta2 cannot both be 0"};
+  if (escape_speed > v_max) return Invalid{"escape_speed", "must be <= v_max"};
+  if (!std::isfinite(z_min)) return Invalid{"z_min", "must be finite"};
+  if (auto v = first_invalid({
+          require_range("solver.max_evaluations", solver.max_evaluations, 1, 100000),
+          require_positive("solver.max_time_s", solver.max_time_s),
+          require_range("solver.xtol_rel", solver.xtol_rel, 1e-12, 0.5),
+          require_positive("solver.t_v_min", solver.t_v_min),
+          require_positive("solver.t_v_max", solver.t_v_max),
+      }))
+    return v;
+  if (solver.t_v_max <= solver.t_v_min)
+    return Invalid{"solver.t_v_max", "must be > solver.t_v_min"};
+  if (auto v = first_invalid({
+          require_positive("frontend.lookahead_m", frontend.lookahead_m),
+          require_range("frontend.yaw_step_deg", frontend.yaw_step_deg, 1.0, 90.0),
+          require_range("frontend.max_yaw_deg", frontend.max_yaw_deg, 0.0, 180.0),
+          require_range("frontend.pitch_step_deg", frontend.pitch_step_deg, 1.0, 90.0),
+          require_range("frontend.max_pitch_deg", frontend.max_pitch_deg, 0.0, 80.0),
+          require_non_negative("frontend.margin_m", frontend.margin_m),
+          require_non_negative("frontend.w_goal", frontend.w_goal),
+          require_non_negative("frontend.w_prev", frontend.w_prev),
+      }))
+    return v;
+  return std::nullopt;
+}
+
+void read(runtime::ParamReader& r, PlannerParams& p) {
+  r.get("mode", p.mode);
+  r.get("v_max", p.v_max);
+  r.get("a_max", p.a_max);
+  r.get("j_max", p.j_max);
+  r.get("eta1", p.eta1);
+  r.get("eta2", p.eta2);
+  r.get("K", p.K);
+  r.get("epsilon", p.epsilon);
+  r.get("r_uav", p.r_uav);
+  r.get("t_ct", p.t_ct);
+  r.get("t_pl_fixed_s", p.t_pl_fixed_s);
+  r.get("max_lag_iterations", p.max_lag_iterations);
+  r.get("collision_horizon_s", p.collision_horizon_s);
+  r.get("obstacle_range_m", p.obstacle_range_m);
+  r.get("obstacles_timeout_s", p.obstacles_timeout_s);
+  r.get("state_timeout_s", p.state_timeout_s);
+  r.get("goal_tolerance", p.goal_tolerance);
+  r.get("approach_decel", p.approach_decel);
+  r.get("escape_speed", p.escape_speed);
+  r.get("z_min", p.z_min);
+  r.get("second_level_proposals", p.second_level_proposals);
+  r.get("yaw_min_speed", p.yaw_min_speed);
+
+  runtime::ParamReader s = r.child("solver");
+  s.get("max_evaluations", p.solver.max_evaluations);
+  s.get("max_time_s", p.solver.max_time_s);
+  s.get("xtol_rel", p.solver.xtol_rel);
+  s.get("t_v_min", p.solver.t_v_min);
+  s.get("t_v_max", p.solver.t_v_max);
+  s.finish();
+
+  runtime::ParamReader f = r.child("frontend");
+  f.get("enabled", p.frontend.enabled);
+  f.get("lookahead_m", p.frontend.lookahead_m);
+  f.get("yaw_step_deg", p.frontend.yaw_step_deg);
+  f.get("max_yaw_deg", p.frontend.max_yaw_deg);
+  f.get("pitch_step_deg", p.frontend.pitch_step_deg);
+  f.get("max_pitch_deg", p.frontend.max_pitch_deg);
+  f.get("margin_m", p.frontend.margin_m);
+  f.get("w_goal", p.frontend.w_goal);
+  f.get("w_prev", p.frontend.w_prev);
+  f.finish();
+}
+
+}  // namespace dynavoid::planner

@@ -1,0 +1,147 @@
+#include "dynavoid/planner/primitive_solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <nlopt.h>
+
+#include "dynavoid/planner/kinematics.hpp"
+
+namespace dynavoid::planner {
+
+namespace {
+nlopt_opt as_opt(void* p) { return static_cast<nlopt_opt>(p); }
+}  // namespace
+
+PrimitiveSolver::PrimitiveSolver(const PlannerParams& params) : params_(params) {
+  nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, 1);
+  opt_ = opt;
+  if (!opt) return;  // solve() then always uses the closed-form fallback
+  nlopt_set_min_objective(opt, &PrimitiveSolver::nlopt_objective, this);
+  nlopt_add_inequality_constraint(opt, &PrimitiveSolver::nlopt_accel, this, 1e-9);
+  nlopt_add_inequality_constraint(opt, &PrimitiveSolver::nlopt_jerk, this, 1e-9);
+  nlopt_set_lower_bounds1(opt, params_.solver.t_v_min);
+  nlopt_set_upper_bounds1(opt, params_.solver.t_v_max);
+  nlopt_set_maxeval(opt, params_.solver.max_evaluations);
+  nlopt_set_maxtime(opt, params_.solver.max_time_s);
+  nlopt_set_xtol_rel(opt, params_.solver.xtol_rel);
+}
+
+PrimitiveSolver::~PrimitiveSolver() {
+  if (opt_) nlopt_destroy(as_opt(opt_));
+}
+
+double PrimitiveSolver::d_trj(double t_v) const {
+  if (prob_.inv_line == 0) return 0.0;
+  const Eigen::Vector3d J = jerk_for(prob_.v, prob_.a, prob_.v_des, t_v);
+  const double T = params_.K * t_v;
+  const Eigen::Vector3d p_end =
+      prob_.p + prob_.v * T + 0.5 * prob_.a * T * T + J * T * T * T / 6.0;  // eq. 20
+  return (p_end - prob_.p).cross(p_end - prob_.w_p).norm() * prob_.inv_line;
+}
+
+double PrimitiveSolver::objective(double t_v) const {
+  return params_.eta1 * t_v + params_.eta2 * d_trj(t_v);  // eq. 20
+}
+
+double PrimitiveSolver::violation(double t_v) const {
+  const Eigen::Vector3d J = jerk_for(prob_.v, prob_.a, prob_.v_des, t_v);
+  const double va = (prob_.a + J * t_v).norm() / params_.a_max - 1.0;
+  const double vj = J.norm() / params_.j_max - 1.0;
+  return std::max(va, vj);
+}
+
+double PrimitiveSolver::nlopt_objective(unsigned, const double* x, double*, void* data) {
+  auto* self = static_cast<PrimitiveSolver*>(data);
+  ++self->evals_;
+  return self->objective(x[0]);
+}
+
+double PrimitiveSolver::nlopt_accel(unsigned, const double* x, double*, void* data) {
+  const auto* self = static_cast<const PrimitiveSolver*>(data);
+  const Problem& q = self->prob_;
+  const Eigen::Vector3d J = jerk_for(q.v, q.a, q.v_des, x[0]);
+  return (q.a + J * x[0]).norm() / self->params_.a_max - 1.0;  // ||a_{n+1}|| <= a_max
+}
+
+double PrimitiveSolver::nlopt_jerk(unsigned, const double* x, double*, void* data) {
+  const auto* self = static_cast<const PrimitiveSolver*>(data);
+  const Problem& q = self->prob_;
+  return jerk_for(q.v, q.a, q.v_des, x[0]).norm() / self->params_.j_max - 1.0;  // ||J|| < j_max
+}
+
+void PrimitiveSolver::fill(PrimitiveSolution& s, const PrimitiveStart& start, double t_v) const {
+  MotionPrimitive& m = s.primitive;
+  m.t0 = start.t0;
+  m.p0 = start.p;
+  m.v0 = start.v;
+  m.a0 = start.a;
+  m.t_v = t_v;
+  m.jerk = jerk_for(start.v, start.a, prob_.v_des, t_v);
+  m.v_des = prob_.v_des;
+  m.waypoint = prob_.w_p;
+  m.yaw = std::numeric_limits<double>::quiet_NaN();
+  s.d_trj = d_trj(t_v);
+  s.cost = objective(t_v);
+  s.feasible = violation(t_v) <= 1e-6;
+}
+
+PrimitiveSolution PrimitiveSolver::solve(const PrimitiveStart& start, const Eigen::Vector3d& v_des,
+                                         const Eigen::Vector3d& w_p) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  PrimitiveSolution s;
+  prob_.p = start.p;
+  prob_.v = start.v;
+  prob_.a = start.a;
+  prob_.v_des = v_des;
+  prob_.w_p = w_p;
+  const double line = (w_p - start.p).norm();
+  prob_.inv_line = line > 1e-6 ? 1.0 / line : 0.0;
+  evals_ = 0;
+
+  const double lo = params_.solver.t_v_min, hi = params_.solver.t_v_max;
+  bool fb_feasible = true;
+  const double t_fb =
+      smallest_feasible_t_v(start.v, start.a, v_des, params_.a_max, params_.j_max, lo, hi,
+                            &fb_feasible);
+  double t = t_fb;
+  bool used_nlopt = false;
+  if (opt_ && fb_feasible && start.v.allFinite() && start.a.allFinite() && v_des.allFinite()) {
+    double x = std::min(std::max(t_fb, lo), hi), f = 0;
+    nlopt_set_initial_step1(as_opt(opt_), std::max(0.05 * x, 1e-3));
+    const nlopt_result rc = nlopt_optimize(as_opt(opt_), &x, &f);
+    s.nlopt_result = static_cast<int>(rc);
+    if (rc > 0 && std::isfinite(x) && violation(x) <= 1e-6) {
+      used_nlopt = true;
+      t = objective(x) <= objective(t_fb) ? x : t_fb;
+    }
+  }
+  if (!used_nlopt) {
+    s.fallback = true;
+    ++fallbacks_;
+  }
+  fill(s, start, t);
+  s.evaluations = evals_;
+  s.t_opt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return s;
+}
+
+PrimitiveSolution PrimitiveSolver::solve_min_time(const PrimitiveStart& start,
+                                                  const Eigen::Vector3d& v_des) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  PrimitiveSolution s;
+  prob_.p = start.p;
+  prob_.v = start.v;
+  prob_.a = start.a;
+  prob_.v_des = v_des;
+  prob_.w_p = start.p;
+  prob_.inv_line = 0;
+  const double t = smallest_feasible_t_v(start.v, start.a, v_des, params_.a_max, params_.j_max,
+                                         params_.solver.t_v_min, params_.solver.t_v_max);
+  fill(s, start, t);
+  s.t_opt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return s;
+}
+
+}  // namespace dynavoid::planner

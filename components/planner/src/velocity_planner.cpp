@@ -1,0 +1,213 @@
+#include "dynavoid/planner/velocity_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dynavoid/planner/kinematics.hpp"
+
+namespace dynavoid::planner {
+
+namespace {
+double box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+}
+}  // namespace
+
+VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) {
+  constexpr std::size_t kReserve = 256;
+  order_.reserve(kReserve);
+  dist_.reserve(kReserve);
+  base_.reserve(kReserve);
+  shifted_.reserve(kReserve);
+  vobs_.reserve(kReserve);
+  cands_.reserve(16 * kReserve);
+}
+
+double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                                     const Eigen::Vector3d& v_des) const {
+  const double t16 = lag_time_eq16(v_n, a_n, v_des, params_.j_max);  // eq. 16
+  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_max);
+  double t = std::max(t16, std::isfinite(ta) ? ta : t16);
+  return std::min(t, params_.solver.t_v_max);
+}
+
+void VelocityPlanner::build_pyramids(std::vector<ForbiddenPyramid>& out,
+                                     const Eigen::Vector3d& apex, double t_shift) {
+  const double r = params_.r_safe();  // eq. 19
+  const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(r);
+  out.resize(order_.size());
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    const PlannerObstacle& o = obs_[order_[k]];
+    const Eigen::Vector3d d_obs = displacement_eq18(vobs_[k], t_shift);  // eq. 18
+    out[k].build(apex, o.box_min - inflate + d_obs, o.box_max + inflate + d_obs,
+                 params_.escape_speed);
+  }
+}
+
+bool VelocityPlanner::violates(int k, const Eigen::Vector3d& v) const {
+  const Eigen::Vector3d v_rel = v - vobs_[k];
+  const double h = params_.collision_horizon_s;
+  if (base_[k].violated(v_rel, h)) return true;
+  return use_shifted_ && shifted_[k].violated(v_rel, h);
+}
+
+int VelocityPlanner::first_violated(const Eigen::Vector3d& v, int limit) const {
+  for (int k = 0; k < limit; ++k)
+    if (violates(k, v)) return k;
+  return limit;
+}
+
+bool VelocityPlanner::reachable(const Eigen::Vector3d& v) const {
+  if (!(v.norm() <= params_.v_max * (1 + 1e-9))) return false;  // reachable set (Fig. 7)
+  if (v.z() < 0 && apex_.z() + v.z() * params_.collision_horizon_s < params_.z_min) return false;
+  return true;
+}
+
+void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source,
+                                    const Eigen::Vector3d& v_ref) {
+  if (!reachable(v)) return;
+  const int n = static_cast<int>(order_.size());
+  cands_.push_back(Candidate{v, (v - v_ref).norm(), first_violated(v, n), source});
+}
+
+VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prime,
+                                                   const Eigen::Vector3d* v_prev,
+                                                   int min_active) {
+  const int n = static_cast<int>(order_.size());
+  Selection sel;
+  cands_.clear();
+  if (first_violated(v_prime, n) == n) {  // v'_des itself is safe
+    sel.found = true;
+    sel.v = v_prime;
+    sel.active = n;
+    return sel;
+  }
+  std::array<PyramidProposal, 4> props;
+  const double h = params_.collision_horizon_s;
+  // Level 1: proposals from every pyramid violated by a reference velocity.
+  for (int k = 0; k < n; ++k) {
+    for (int ref = 0; ref < (v_prev ? 2 : 1); ++ref) {
+      const Eigen::Vector3d v_rel = (ref == 0 ? v_prime : *v_prev) - vobs_[k];
+      for (int set = 0; set < (use_shifted_ ? 2 : 1); ++set) {
+        const ForbiddenPyramid& P = set == 0 ? base_[k] : shifted_[k];
+        if (!P.violated(v_rel, h)) continue;
+        const int np = P.proposals(v_rel, props);  // eq. 12-15
+        for (int i = 0; i < np; ++i) add_candidate(props[i].v_rel + vobs_[k], k, v_prime);
+      }
+    }
+  }
+  // Level 2: project a proposal onto the first pyramid it violates.
+  if (params_.second_level_proposals) {
+    const std::size_t n1 = cands_.size();
+    for (std::size_t c = 0; c < n1; ++c) {
+      const int k = cands_[c].max_active;
+      if (k >= n) continue;
+      const Eigen::Vector3d v_rel = cands_[c].v - vobs_[k];
+      const ForbiddenPyramid& P =
+          base_[k].violated(v_rel, h) || !use_shifted_ ? base_[k] : shifted_[k];
+      const int np = P.proposals(v_rel, props);
+      const int src = std::max(k, cands_[c].source);
+      for (int i = 0; i < np; ++i) add_candidate(props[i].v_rel + vobs_[k], src, v_prime);
+    }
+  }
+  // Fewest dropped obstacles first, then the minimal acceleration cost.
+  const Candidate* best = nullptr;
+  for (const Candidate& c : cands_) {
+    if (c.max_active < min_active) continue;
+    if (!best || c.max_active > best->max_active ||
+        (c.max_active == best->max_active && c.cost < best->cost))
+      best = &c;
+  }
+  if (best) {
+    sel.found = true;
+    sel.v = best->v;
+    sel.active = best->max_active;
+    sel.source = best->source;
+    sel.cost = best->cost;
+  }
+  return sel;
+}
+
+VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
+  VelocityPlanResult res;
+  obs_ = in.obstacles;
+  apex_ = in.p_hat;
+  use_shifted_ = false;
+  const int n = static_cast<int>(obs_.size());
+  res.considered = n;
+
+  // Alg. 2 line 1.
+  const Eigen::Vector3d to_wp = in.waypoint - in.p_hat;
+  const double d_wp = to_wp.norm();
+  res.v_des_prime = d_wp > 1e-9 ? Eigen::Vector3d(in.speed * to_wp / d_wp)
+                                : Eigen::Vector3d::Zero();
+  res.v_des = res.v_des_prime;
+
+  // Line 4: sort by distance to the inflated box.
+  const double r = params_.r_safe();
+  const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(r);
+  dist_.resize(n);
+  order_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    dist_[i] = box_distance(in.p_hat, obs_[i].box_min - inflate, obs_[i].box_max + inflate);
+    order_[i] = i;
+  }
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return dist_[a] < dist_[b]; });
+  vobs_.resize(n);
+  for (int k = 0; k < n; ++k) vobs_[k] = obs_[order_[k]].velocity;
+  build_pyramids(base_, in.p_hat, 0.0);
+
+  // Line 2: collision check of v'_des.
+  const int first = first_violated(res.v_des_prime, n);
+  for (int k = 0; k < n; ++k) res.violated += violates(k, res.v_des_prime) ? 1 : 0;
+  if (first == n) {
+    res.status = VelocityStatus::kFree;
+    return res;
+  }
+  const int min_active = first + 1;  // never drop the nearest threat
+
+  Selection sel = select(res.v_des_prime, nullptr, min_active);
+  res.candidates = static_cast<int>(cands_.size());
+  if (!sel.found) {
+    res.status = VelocityStatus::kNoSafeVelocity;
+    res.safe = false;
+    res.lag_converged = false;
+    return res;
+  }
+
+  // Lines 13-16: lag compensation.
+  bool converged = params_.max_lag_iterations == 0;
+  for (int it = 0; it < params_.max_lag_iterations; ++it) {
+    const double t_v = estimate_t_v(in.v_n, in.a_n, sel.v);
+    const Eigen::Vector3d J = t_v > 0 ? jerk_for(in.v_n, in.a_n, sel.v, t_v)
+                                      : Eigen::Vector3d::Zero();
+    res.t_v_estimate = t_v;
+    res.d_uav = displacement_eq17(in.v_n, in.a_n, J, t_v);  // eq. 17
+    res.lag_iterations = it + 1;
+    build_pyramids(shifted_, in.p_hat + res.d_uav, t_v);
+    use_shifted_ = true;
+    if (first_violated(sel.v, sel.active) == sel.active) {
+      converged = true;
+      break;
+    }
+    const Eigen::Vector3d v_prev = sel.v;
+    int min_act = std::min(min_active, n);
+    Selection again = select(res.v_des_prime, &v_prev, min_act);
+    res.candidates = static_cast<int>(cands_.size());
+    if (!again.found) break;  // keep the previous choice
+    sel = again;
+  }
+
+  res.v_des = sel.v;
+  res.lag_converged = converged;
+  res.safe = true;
+  res.dropped = n - sel.active;
+  res.cost = (sel.v - res.v_des_prime).norm();
+  res.chosen_obstacle = sel.source >= 0 ? order_[sel.source] : -1;
+  res.status = res.dropped > 0 ? VelocityStatus::kDroppedObstacles : VelocityStatus::kAvoiding;
+  for (int k = 0; k < sel.active; ++k)
+    if (base_[k].kind() == ForbiddenPyramid::Kind::kInside) res.status = VelocityStatus::kEscaping;
+  return res;
+}
+
+}  // namespace dynavoid::planner
