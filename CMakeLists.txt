@@ -14,6 +14,8 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(DYNAVOID_BUILD_TESTS "Build the unit and multi-process tests" ON)
 option(DYNAVOID_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+set(DYNAVOID_SKIP_APPS "" CACHE STRING "apps/ folders not to build (development)")
+set(DYNAVOID_SKIP_TESTS "" CACHE STRING "tests/ folders not to build (development)")
 
 # Warnings apply to our code only (generated DDS code is built without them).
 set(DYNAVOID_WARNINGS -Wall -Wextra)
@@ -49,7 +51,8 @@ endfunction()
 add_subdirectory(idl)
 
 # Every component and app registers itself; the order below is the dependency order.
-set(DYNAVOID_COMPONENTS common runtime sim bridge planner camera egomotion perception evaluator spy)
+set(DYNAVOID_COMPONENTS common runtime sim bridge planner camera egomotion perception evaluator spy
+  CACHE STRING "Components to build (a subset is handy while developing one)")
 foreach(c IN LISTS DYNAVOID_COMPONENTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/${c}/CMakeLists.txt)
     add_subdirectory(components/${c})
@@ -58,7 +61,8 @@ endforeach()
 
 file(GLOB DYNAVOID_APP_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/apps/*)
 foreach(d IN LISTS DYNAVOID_APP_DIRS)
-  if(EXISTS ${d}/CMakeLists.txt)
+  get_filename_component(app ${d} NAME)
+  if(EXISTS ${d}/CMakeLists.txt AND NOT app IN_LIST DYNAVOID_SKIP_APPS)
     add_subdirectory(${d})
   endif()
 endforeach()

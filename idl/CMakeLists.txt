@@ -17,7 +17,7 @@ foreach(idl IN LISTS DYNAVOID_IDL_FILES)
   add_custom_command(
     OUTPUT ${outs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-    COMMAND ${FASTDDSGEN} -typeobject -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${out_dir} ${idl}
+    COMMAND ${FASTDDSGEN} -typeobject -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${out_dir} ${idl}
             > ${out_dir}/${stem}.fastddsgen.log
     DEPENDS ${idl} ${DYNAVOID_IDL_FILES}
     COMMENT "fastddsgen ${rel}"

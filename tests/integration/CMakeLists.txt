@@ -1,0 +1,13 @@
+# Multi-process tests: real processes on private DDS domains (one domain id per
+# test, so ctest can run them in parallel). Domain ids: 41 pubsub, 42 sim, 43
+# bridge, 44 camera/egomotion, 45 smoke run, 46-49 reserved.
+add_executable(pubsub_probe pubsub_probe.cpp)
+target_link_libraries(pubsub_probe PRIVATE dynavoid_runtime)
+dynavoid_warnings(pubsub_probe)
+
+add_executable(test_integration_pubsub test_pubsub.cpp)
+target_compile_definitions(test_integration_pubsub PRIVATE DYNAVOID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_link_libraries(test_integration_pubsub PRIVATE GTest::gtest_main)
+add_dependencies(test_integration_pubsub pubsub_probe)
+dynavoid_warnings(test_integration_pubsub)
+gtest_discover_tests(test_integration_pubsub DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)

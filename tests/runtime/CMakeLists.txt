@@ -1,0 +1,4 @@
+add_executable(test_runtime test_runtime.cpp)
+target_link_libraries(test_runtime PRIVATE dynavoid_runtime GTest::gtest_main)
+dynavoid_warnings(test_runtime)
+gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60)
