@@ -1,0 +1,12 @@
+# dynavoid-egomotion core parameters (components/egomotion/README.md). Paper 3.3.
+omega_max: 1.5          # rad/s, angular-rate gate (Table 2): drop clouds while any |omega_i| > it
+state_max_age: 0.1      # s, reject a cloud when the nearest vehicle state is farther away in time
+history_length: 64      # vehicle states kept (ring buffer)
+overlap: true           # output Pcl_w U Pcl_{w-1}, pose = mean of the two (paper 3.3)
+overlap_max_gap: 0.1    # s, the previous frame is overlapped only if at most this much older
+compensation: true      # eq. 8 ego-motion compensation (false: nearest state's pose as is)
+# Camera on the body (body FLU), same as the scenario's camera.mount:
+# rpy_deg = [roll, pitch, yaw] about body x, y, z, R = Rz*Ry*Rx; positive pitch tilts DOWN.
+mount:
+  xyz: [0.1, 0.0, 0.0]  # m
+  rpy_deg: [0.0, 0.0, 0.0]

@@ -1,0 +1,5 @@
+add_executable(test_egomotion test_egomotion.cpp)
+target_link_libraries(test_egomotion PRIVATE dynavoid_egomotion_core GTest::gtest_main)
+target_compile_definitions(test_egomotion PRIVATE DYNAVOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+dynavoid_warnings(test_egomotion)
+gtest_discover_tests(test_egomotion)
