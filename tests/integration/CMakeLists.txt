@@ -11,3 +11,10 @@ target_link_libraries(test_integration_pubsub PRIVATE GTest::gtest_main)
 add_dependencies(test_integration_pubsub pubsub_probe)
 dynavoid_warnings(test_integration_pubsub)
 gtest_discover_tests(test_integration_pubsub DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)
+
+# Each node's multi-process test adds itself in tests/integration/<name>.cmake.
+set(DYNAVOID_INTEGRATION_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+file(GLOB DYNAVOID_INTEGRATION_CMAKE ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f IN LISTS DYNAVOID_INTEGRATION_CMAKE)
+  include(${f})
+endforeach()
