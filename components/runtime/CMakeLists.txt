@@ -1,6 +1,7 @@
 # dynavoid_config: parameter loading (YAML, no DDS) — usable by every core library.
 add_library(dynavoid_config src/config.cpp src/diagnostics.cpp src/clock.cpp src/log.cpp
-                            src/options.cpp)
+                            src/options.cpp
+                            src/process.cpp)
 target_include_directories(dynavoid_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dynavoid_config PUBLIC yaml-cpp spdlog::spdlog CLI11::CLI11)
 dynavoid_warnings(dynavoid_config)

@@ -7,7 +7,7 @@ dynavoid_warnings(pubsub_probe)
 
 add_executable(test_integration_pubsub test_pubsub.cpp)
 target_compile_definitions(test_integration_pubsub PRIVATE DYNAVOID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-target_link_libraries(test_integration_pubsub PRIVATE GTest::gtest_main)
+target_link_libraries(test_integration_pubsub PRIVATE dynavoid_config GTest::gtest_main)
 add_dependencies(test_integration_pubsub pubsub_probe)
 dynavoid_warnings(test_integration_pubsub)
 gtest_discover_tests(test_integration_pubsub DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)

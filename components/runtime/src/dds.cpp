@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -26,6 +27,7 @@ const char* qos_name(Qos q) {
     case Qos::kClock: return "clock";
     case Qos::kPx4Out: return "px4_out";
     case Qos::kPx4In: return "px4_in";
+    case Qos::kRecord: return "record";
   }
   return "?";
 }
@@ -52,6 +54,7 @@ QosSpec spec(Qos q, bool writer) {
     case Qos::kPx4Out: return {false, writer, false, 1};
     // fmu/in: PX4's readers are BEST_EFFORT; our writer must be VOLATILE.
     case Qos::kPx4In: return {writer, false, false, 4};
+    case Qos::kRecord: return {false, false, false, 64};
   }
   return {false, false, false, 1};
 }
@@ -162,14 +165,31 @@ dds::Topic* Participant::topic(const std::string& name, dds::TypeSupport type) {
   return t;
 }
 
+void ReaderBase::detach_from_loop() {
+  if (loop_) loop_->remove(*this);
+}
+
 Loop::~Loop() {
-  for (auto* r : readers_) waitset_.detach_condition(r->get()->get_statuscondition());
+  for (auto* r : readers_) {
+    waitset_.detach_condition(r->get()->get_statuscondition());
+    r->loop_ = nullptr;
+  }
   waitset_.detach_condition(stop_);
 }
 
 void Loop::add(ReaderBase& reader) {
+  if (reader.loop_) return;
+  reader.loop_ = this;
   readers_.push_back(&reader);
   waitset_.attach_condition(reader.get()->get_statuscondition());
+}
+
+void Loop::remove(ReaderBase& reader) {
+  auto it = std::find(readers_.begin(), readers_.end(), &reader);
+  if (it == readers_.end()) return;
+  waitset_.detach_condition(reader.get()->get_statuscondition());
+  readers_.erase(it);
+  reader.loop_ = nullptr;
 }
 
 void Loop::every(std::chrono::nanoseconds period, std::function<void()> fn) {

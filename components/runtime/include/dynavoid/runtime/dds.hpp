@@ -45,6 +45,7 @@ enum class Qos {
   kClock,        ///< clock: BEST_EFFORT, VOLATILE, KEEP_LAST 1
   kPx4Out,       ///< PX4 fmu/out: writer BEST_EFFORT + TRANSIENT_LOCAL, reader BEST_EFFORT
   kPx4In,        ///< PX4 fmu/in: RELIABLE writer (matches PX4's BEST_EFFORT readers), VOLATILE
+  kRecord,       ///< recorders (dynavoid-run, spy): BEST_EFFORT reader, KEEP_LAST 64: matches any writer
 };
 
 const char* qos_name(Qos q);
@@ -125,13 +126,24 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
-/// Untyped base so the loop can hold readers of any type.
+class Loop;
+
+/// Untyped base so the loop can hold readers of any type. A reader added to a
+/// loop detaches itself when it is destroyed first (readers usually live in a
+/// node body, shorter than the loop).
 class ReaderBase {
  public:
   virtual ~ReaderBase() = default;
   virtual eprosima::fastdds::dds::DataReader* get() const = 0;
   /// Takes every available sample and hands each valid one to the handler.
   virtual std::size_t dispatch() = 0;
+
+ protected:
+  void detach_from_loop();
+
+ private:
+  friend class Loop;
+  Loop* loop_ = nullptr;
 };
 
 template <class TS>
@@ -149,6 +161,7 @@ class Reader : public ReaderBase {
         eprosima::fastdds::dds::StatusMask::data_available());
   }
   ~Reader() override {
+    detach_from_loop();
     if (reader_) p_.subscriber()->delete_datareader(reader_);
   }
   Reader(const Reader&) = delete;
@@ -204,6 +217,8 @@ class Loop {
 
   /// Dispatches the reader's samples from the loop whenever data is available.
   void add(ReaderBase& reader);
+  /// Stops dispatching reader (called by the reader's destructor).
+  void remove(ReaderBase& reader);
   /// Runs fn every period of node time, first at the first loop pass after start.
   void every(std::chrono::nanoseconds period, std::function<void()> fn);
   /// Called on every loop pass (after dispatch and timers); keep it cheap.
