@@ -1,0 +1,63 @@
+// Per-cluster statistics: the feature vector (eq. 1), the AABB, the cluster mean
+// (the position observation p^m_2) and the track point \hat{p}^m_2 (paper 3.2).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "dynavoid/common/types.hpp"
+#include "dynavoid/perception/params.hpp"
+
+namespace dynavoid::perception {
+
+inline constexpr int kFeatureSize = 11;
+/// fte(ob) = [len, V_P (3), V, M_C (3), V_C (3)] (eq. 1), each element in [0, 1]:
+///   len / feature.max_points, V_P / feature.max_variance, V / feature.max_volume,
+///   M_C / 255, V_C / (255^2 / 4); every element clipped to [0, 1].
+using FeatureVector = std::array<double, kFeatureSize>;
+
+/// d_fte = ||fte(a) - fte(b)||_2 (paper 3.1).
+double feature_distance(const FeatureVector& a, const FeatureVector& b);
+
+/// What one current cluster ob_2k contributes to the tracker.
+struct ClusterObservation {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< p^m_2: mean of all points, E
+  Eigen::Vector3d aabb_min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d aabb_max = Eigen::Vector3d::Zero();
+  FeatureVector feature{};
+  /// \hat{p}^m_2: centre of the n_c points closest along the camera z inside the
+  /// middle part of the cluster (image AABB shrunk by alpha), E. Only points in the
+  /// FOV overlap are candidates when use_fov_overlap.
+  Eigen::Vector3d track_point = Eigen::Vector3d::Zero();
+  bool has_track_point = false;
+  /// Mean of the cluster's points inside the FOV overlap (the velocity source when
+  /// use_track_point is false); the full mean when use_fov_overlap is false.
+  Eigen::Vector3d overlap_mean = Eigen::Vector3d::Zero();
+  double overlap_fraction = 1.0;  ///< share of the points inside the FOV overlap
+  /// False for a newly appeared obstacle (overlap_fraction < min_overlap_fraction)
+  /// or one without a track point: it is tracked and reported, but gives no
+  /// displacement sample.
+  bool observable = false;
+  std::uint32_t point_count = 0;
+  bool static_prior = false;  ///< most of its points lie in occupied static-map voxels
+};
+
+/// Computes ClusterObservation from a cluster's points; reuses its scratch buffer.
+class ClusterFeatureExtractor {
+ public:
+  explicit ClusterFeatureExtractor(const PerceptionParams& p) : p_(p) {}
+
+  /// points: world points (E); cam: the same points in the current camera frame;
+  /// overlap: FOV-overlap mask (1 = inside both views); idx[0..count): the cluster.
+  void compute(const std::vector<PointRGB>& points, const std::vector<Eigen::Vector3f>& cam,
+               const std::vector<std::uint8_t>& overlap, const std::uint32_t* idx,
+               std::size_t count, ClusterObservation& out);
+
+ private:
+  const PerceptionParams& p_;
+  std::vector<std::pair<float, std::uint32_t>> candidates_;
+};
+
+}  // namespace dynavoid::perception

@@ -1,0 +1,80 @@
+// Parameters of the perception core: one struct, defaults from the paper's Table 2
+// and section 5.1, loaded from YAML (config/perception.yaml), validated with a
+// message that names the failing key.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dynavoid/runtime/config.hpp"
+
+namespace dynavoid::perception {
+
+/// DBSCAN density threshold (paper 5.1: "at least 18 points in the radius of 0.3 m").
+struct DbscanParams {
+  double eps = 0.3;  ///< m, neighbourhood radius
+  int min_pts = 18;  ///< points within eps (the point itself included) to be a core point
+};
+
+/// Kalman filter noise (eq. 3, 4). Diagonals, order [px py pz vx vy vz]; Q is per
+/// filter step (the paper's constant "error matrix"), R per observation.
+struct KalmanParams {
+  std::vector<double> q_diag{1e-3, 1e-3, 1e-3, 2e-2, 2e-2, 2e-2};   ///< m^2, (m/s)^2
+  std::vector<double> r_diag{1e-2, 1e-2, 1e-2, 4e-2, 4e-2, 4e-2};   ///< m^2, (m/s)^2
+  std::vector<double> p0_diag{1e-2, 1e-2, 1e-2, 1.0, 1.0, 1.0};     ///< initial P
+};
+
+/// Normalisation of the feature vector (eq. 1) to 0-1; every element is clipped.
+struct FeatureParams {
+  double max_points = 2000;   ///< len(ob) / max_points
+  double max_variance = 1.0;  ///< m^2, V_P(ob) per axis / max_variance
+  double max_volume = 8.0;    ///< m^3, V(ob) / max_volume
+  // RGB mean / 255 and RGB variance / (255^2 / 4) (the largest variance of values
+  // in [0, 255]) are fixed and not configurable.
+};
+
+/// Local static voxel map (map fusion of clusters confirmed static).
+struct StaticMapParams {
+  bool enabled = true;
+  double voxel_size = 0.2;     ///< m, voxel edge
+  double radius = 6.0;         ///< m, voxels farther than this from the camera are dropped
+  double forget_time = 6.0;    ///< s, voxels not seen for this long are dropped
+  int clear_misses = 3;        ///< frames a voxel must be seen through (in FOV, free) to be cleared
+  int max_voxels = 20000;      ///< hard bound on the map size (inserts beyond are counted, skipped)
+  int max_obstacles = 64;      ///< at most this many map obstacles are reported (nearest first)
+  int depth_cell_px = 8;       ///< px, cell of the coarse depth image used for clearing
+};
+
+struct PerceptionParams {
+  double max_range = 8.0;       ///< m, points deeper than this (camera z) are dropped (paper 5.1)
+  double min_depth = 0.1;       ///< m, FOV test: points closer than this are outside the view
+  DbscanParams dbscan;
+  double d_m = 0.9;             ///< m, matching gate on the Kalman-predicted position (Table 2)
+  double t_kf = 0.7;            ///< s, a track unmatched for longer is deleted (Table 2)
+  int n_c = 12;                 ///< closest points averaged into the track point (Table 2)
+  double alpha = 0.5;           ///< shrink factor of the cluster's image AABB, middle part (Table 2)
+  double d_t = 0.2;             ///< s, displacement interval of the velocity observation (Table 2)
+  double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
+  int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
+  int dynamic_confirm = 2;      ///< consecutive dynamic classifications to become dynamic
+  bool use_feature_vector = true;  ///< match on feature distance (eq. 1) inside the d_m gate
+  bool use_track_point = true;     ///< velocity from the track point, else from the cluster mean
+  bool use_fov_overlap = true;     ///< displacement analysis only on points seen by both views
+  double min_overlap_fraction = 0.5;  ///< cluster share inside the FOV overlap to be analysed
+  int max_tracks = 128;         ///< bound on live tracks (clusters beyond are reported untracked)
+  KalmanParams kf;
+  FeatureParams feature;
+  StaticMapParams static_map;
+
+  /// nullopt when valid; else the first failing key (dotted path) and why.
+  runtime::Validation validate() const;
+};
+
+/// Reads every key of PerceptionParams from r (nested mappings dbscan, kf, feature,
+/// static_map) and calls finish() on each level, so unknown keys throw ConfigError.
+void read(runtime::ParamReader& r, PerceptionParams& p);
+
+/// Loads a YAML file, reads and validates it; throws ConfigError naming file and key.
+PerceptionParams load_params(const std::string& file);
+
+}  // namespace dynavoid::perception

@@ -1,0 +1,121 @@
+// Multi-obstacle tracker: matching of current clusters to Kalman-predicted tracks,
+// velocity observation from the track point, static/dynamic classification and the
+// S_c rule (paper 3.1-3.2, Algorithm 1). Plain data in, data out.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "dynavoid/common/types.hpp"
+#include "dynavoid/perception/cluster_features.hpp"
+#include "dynavoid/perception/kalman.hpp"
+#include "dynavoid/perception/params.hpp"
+
+namespace dynavoid::perception {
+
+/// One displacement sample of a track: the track point and the overlap mean at t.
+struct TrackSample {
+  TimeS t = 0;
+  Eigen::Vector3d track_point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+};
+
+struct Track {
+  static constexpr int kHistory = 32;  ///< displacement samples kept (>= 2 d_t at 60 Hz)
+
+  std::uint32_t id = 0;
+  ConstantVelocityKf kf;
+  ObstacleClass cls = ObstacleClass::kUnknown;
+  int static_count = 0;   ///< consecutive static classifications (S_c rule)
+  int dynamic_count = 0;  ///< consecutive dynamic classifications (dynamic_confirm)
+  TimeS t_filter = 0;     ///< time the filter state refers to
+  TimeS last_matched = 0;
+  int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
+  bool has_velocity_obs = false;             ///< a velocity observation this frame
+  Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
+  // Last observation, relative to the reported position (for coasting output).
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< reported position
+  Eigen::Vector3d aabb_min_offset = Eigen::Vector3d::Zero();
+  Eigen::Vector3d aabb_max_offset = Eigen::Vector3d::Zero();
+  Eigen::Vector3d track_point_offset = Eigen::Vector3d::Zero();
+  std::uint32_t point_count = 0;
+  FeatureVector feature{};  ///< fte of the last matched cluster (ob_1j)
+  // Ring buffer of displacement samples, oldest first at head.
+  std::array<TrackSample, kHistory> history{};
+  int hist_head = 0, hist_size = 0;
+
+  void push(const TrackSample& s);
+  const TrackSample& sample(int i) const { return history[(hist_head + i) % kHistory]; }
+};
+
+struct TrackerCounters {
+  std::uint64_t created = 0;
+  std::uint64_t deleted_unmatched = 0;  ///< unmatched for longer than t_kf
+  std::uint64_t dropped_static = 0;     ///< S_c rule: filter dropped, cluster to the map
+  std::uint64_t overflow = 0;           ///< clusters not tracked because of max_tracks
+};
+
+class Tracker {
+ public:
+  explicit Tracker(const PerceptionParams& p);
+
+  /// Algorithm 1 line 6: deletes tracks unmatched for more than t_kf, then
+  /// propagates every filter to t (eq. 2, 3).
+  void predict(TimeS t);
+  /// Algorithm 1 line 8: one-to-one matching. Pairs with ||pos(ob_2k) - pos(ob_1j)||
+  /// < d_m (pos(ob_1j) = the track's predicted position) are sorted by cost, the
+  /// feature distance d_fte (eq. 1) or, without use_feature_vector, the position
+  /// distance; then assigned greedily (lowest cost first, each track and cluster
+  /// at most once; ties by track id then cluster index).
+  void associate(const std::vector<ClusterObservation>& clusters);
+  /// Algorithm 1 lines 9-16 for matched tracks, new tracks for unmatched clusters.
+  /// Velocity observation \hat{v}^m_2 = (track point now - track point ~d_t ago) /
+  /// elapsed (sample closest to d_t with age in [0.75 d_t, 2 d_t]). Classification per
+  /// observation: static when |\hat{v}| <= v_dy; dynamic when |\hat{v}| > v_dy and the
+  /// filtered speed |v| > v_dy. The filter is updated (eq. 4-6) when |\hat{v}| > v_dy or
+  /// the track is dynamic, else it keeps its prediction (eq. 6, second branch).
+  /// Hysteresis: a track becomes dynamic after dynamic_confirm consecutive dynamic
+  /// classifications and then stays dynamic while tracked; a non-dynamic track with
+  /// s_c consecutive static classifications is dropped and its cluster is listed in
+  /// to_static_map().
+  void update(TimeS t, const std::vector<ClusterObservation>& clusters);
+  /// Convenience: predict + associate + update.
+  void step(TimeS t, const std::vector<ClusterObservation>& clusters) {
+    predict(t);
+    associate(clusters);
+    update(t, clusters);
+  }
+
+  /// Appends one obstacle per live track (matched or coasting), then the clusters
+  /// that left tracking this frame (S_c drops, max_tracks overflow).
+  void report(std::vector<Obstacle>& out) const;
+
+  const std::vector<Track>& tracks() const { return tracks_; }
+  /// Indices of the clusters confirmed static this frame (for map fusion).
+  const std::vector<int>& to_static_map() const { return to_map_; }
+  /// match()[k] = id of the track cluster k was matched to (0 = none) after associate().
+  const std::vector<std::uint32_t>& matches() const { return match_id_; }
+  const TrackerCounters& counters() const { return counters_; }
+
+ private:
+  struct Pair {
+    double cost;
+    int track;
+    int cluster;
+  };
+  Obstacle make_obstacle(const Track& tr) const;
+
+  const PerceptionParams& p_;
+  Mat6 q_ = Mat6::Zero(), r_ = Mat6::Zero(), p0_ = Mat6::Zero();
+  std::vector<Track> tracks_;
+  std::vector<Pair> pairs_;
+  std::vector<int> cluster_track_;          // cluster -> track index or -1
+  std::vector<std::uint32_t> match_id_;
+  std::vector<int> to_map_;
+  std::vector<Obstacle> retired_;
+  std::uint32_t next_id_ = 1;
+  TrackerCounters counters_;
+};
+
+}  // namespace dynavoid::perception

@@ -1,0 +1,112 @@
+#include "dynavoid/perception/cluster_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dynavoid::perception {
+
+double feature_distance(const FeatureVector& a, const FeatureVector& b) {
+  double s = 0;
+  for (int i = 0; i < kFeatureSize; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s);
+}
+
+namespace {
+inline double clip01(double v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
+}  // namespace
+
+void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
+                                      const std::vector<Eigen::Vector3f>& cam,
+                                      const std::vector<std::uint8_t>& overlap,
+                                      const std::uint32_t* idx, std::size_t count,
+                                      ClusterObservation& out) {
+  out = ClusterObservation{};
+  out.point_count = static_cast<std::uint32_t>(count);
+  if (count == 0) return;
+  const bool use_overlap = p_.use_fov_overlap;
+
+  // Pass 1: means, AABB, overlap share.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_ov = Eigen::Vector3d::Zero();
+  Eigen::Vector3d csum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  std::size_t n_ov = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& q = points[idx[k]];
+    const Eigen::Vector3d p(q.x, q.y, q.z);
+    sum += p;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    csum += Eigen::Vector3d(q.r, q.g, q.b);
+    if (!use_overlap || overlap[idx[k]]) {
+      sum_ov += p;
+      ++n_ov;
+    }
+  }
+  const double n = static_cast<double>(count);
+  out.mean = sum / n;
+  out.aabb_min = lo;
+  out.aabb_max = hi;
+  out.overlap_fraction = static_cast<double>(n_ov) / n;
+  out.overlap_mean = n_ov > 0 ? Eigen::Vector3d(sum_ov / static_cast<double>(n_ov)) : out.mean;
+  const Eigen::Vector3d cmean = csum / n;
+
+  // Pass 2: variances, and the image-plane AABB (normalised coordinates x/z, y/z).
+  Eigen::Vector3d var = Eigen::Vector3d::Zero(), cvar = Eigen::Vector3d::Zero();
+  float ulo = std::numeric_limits<float>::infinity(), uhi = -ulo, vlo = ulo, vhi = -ulo;
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& q = points[idx[k]];
+    var += (Eigen::Vector3d(q.x, q.y, q.z) - out.mean).cwiseAbs2();
+    cvar += (Eigen::Vector3d(q.r, q.g, q.b) - cmean).cwiseAbs2();
+    const Eigen::Vector3f& c = cam[idx[k]];
+    if (c.z() > 0) {
+      const float u = c.x() / c.z(), v = c.y() / c.z();
+      ulo = std::min(ulo, u);
+      uhi = std::max(uhi, u);
+      vlo = std::min(vlo, v);
+      vhi = std::max(vhi, v);
+    }
+  }
+  var /= n;
+  cvar /= n;
+  const Eigen::Vector3d ext = hi - lo;
+  const auto& f = p_.feature;
+  out.feature[0] = clip01(n / f.max_points);
+  for (int i = 0; i < 3; ++i) out.feature[1 + i] = clip01(var[i] / f.max_variance);
+  out.feature[4] = clip01(ext.prod() / f.max_volume);
+  for (int i = 0; i < 3; ++i) out.feature[5 + i] = clip01(cmean[i] / 255.0);
+  for (int i = 0; i < 3; ++i) out.feature[8 + i] = clip01(cvar[i] / (255.0 * 255.0 / 4.0));
+
+  // Track point: middle part = image AABB shrunk by alpha about its centre; the
+  // n_c candidates with the smallest camera z (ties: lower index).
+  candidates_.clear();
+  if (uhi >= ulo) {
+    const float a = static_cast<float>(p_.alpha);
+    const float uc = 0.5f * (ulo + uhi), vc = 0.5f * (vlo + vhi);
+    const float hu = 0.5f * a * (uhi - ulo), hv = 0.5f * a * (vhi - vlo);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t i = idx[k];
+      if (use_overlap && !overlap[i]) continue;
+      const Eigen::Vector3f& c = cam[i];
+      if (!(c.z() > 0)) continue;
+      const float u = c.x() / c.z(), v = c.y() / c.z();
+      if (std::abs(u - uc) <= hu && std::abs(v - vc) <= hv) candidates_.emplace_back(c.z(), i);
+    }
+  }
+  if (!candidates_.empty()) {
+    const std::size_t m = std::min<std::size_t>(candidates_.size(), static_cast<std::size_t>(p_.n_c));
+    std::nth_element(candidates_.begin(), candidates_.begin() + (m - 1), candidates_.end());
+    Eigen::Vector3d tp = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto& q = points[candidates_[k].second];
+      tp += Eigen::Vector3d(q.x, q.y, q.z);
+    }
+    out.track_point = tp / static_cast<double>(m);
+    out.has_track_point = true;
+  }
+  const bool overlap_ok = !use_overlap || out.overlap_fraction >= p_.min_overlap_fraction;
+  out.observable = overlap_ok && (out.has_track_point || !p_.use_track_point) && n_ov > 0;
+}
+
+}  // namespace dynavoid::perception

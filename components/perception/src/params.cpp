@@ -1,0 +1,120 @@
+#include "dynavoid/perception/params.hpp"
+
+#include <string>
+
+namespace dynavoid::perception {
+
+using runtime::first_invalid;
+using runtime::Invalid;
+using runtime::require_non_negative;
+using runtime::require_positive;
+using runtime::require_range;
+using runtime::Validation;
+
+namespace {
+Validation require_diag6(const char* key, const std::vector<double>& d, bool allow_zero) {
+  if (d.size() != 6)
+    return Invalid{key, "must hold 6 values [px py pz vx vy vz] (got " + std::to_string(d.size()) +
+                            ")"};
+  for (double v : d)
+    if (!(allow_zero ? v >= 0 : v > 0))
+      return Invalid{key, std::string("values must be ") + (allow_zero ? ">= 0" : "> 0") +
+                              " (got " + std::to_string(v) + ")"};
+  return std::nullopt;
+}
+}  // namespace
+
+Validation PerceptionParams::validate() const {
+  return first_invalid({
+      require_positive("max_range", max_range),
+      require_range("min_depth", min_depth, 0.0, max_range),
+      require_positive("dbscan.eps", dbscan.eps),
+      require_range("dbscan.min_pts", dbscan.min_pts, 1, 1e6),
+      require_positive("d_m", d_m),
+      require_positive("t_kf", t_kf),
+      require_range("n_c", n_c, 1, 1e6),
+      (alpha > 0 && alpha <= 1) ? Validation{} : Invalid{"alpha", "must be in (0, 1] (got " +
+                                                                     std::to_string(alpha) + ")"},
+      require_positive("d_t", d_t),
+      require_non_negative("v_dy", v_dy),
+      require_range("s_c", s_c, 1, 1e6),
+      require_range("dynamic_confirm", dynamic_confirm, 1, 1e6),
+      require_range("min_overlap_fraction", min_overlap_fraction, 0.0, 1.0),
+      require_range("max_tracks", max_tracks, 1, 1e6),
+      require_diag6("kf.q_diag", kf.q_diag, true),
+      require_diag6("kf.r_diag", kf.r_diag, false),
+      require_diag6("kf.p0_diag", kf.p0_diag, false),
+      require_positive("feature.max_points", feature.max_points),
+      require_positive("feature.max_variance", feature.max_variance),
+      require_positive("feature.max_volume", feature.max_volume),
+      require_positive("static_map.voxel_size", static_map.voxel_size),
+      require_positive("static_map.radius", static_map.radius),
+      require_positive("static_map.forget_time", static_map.forget_time),
+      require_range("static_map.clear_misses", static_map.clear_misses, 1, 1e6),
+      require_range("static_map.max_voxels", static_map.max_voxels, 1, 1e8),
+      require_range("static_map.max_obstacles", static_map.max_obstacles, 0, 1e6),
+      require_range("static_map.depth_cell_px", static_map.depth_cell_px, 1, 1e4),
+  });
+}
+
+void read(runtime::ParamReader& r, PerceptionParams& p) {
+  r.get("max_range", p.max_range);
+  r.get("min_depth", p.min_depth);
+  {
+    auto c = r.child("dbscan");
+    c.get("eps", p.dbscan.eps);
+    c.get("min_pts", p.dbscan.min_pts);
+    c.finish();
+  }
+  r.get("d_m", p.d_m);
+  r.get("t_kf", p.t_kf);
+  r.get("n_c", p.n_c);
+  r.get("alpha", p.alpha);
+  r.get("d_t", p.d_t);
+  r.get("v_dy", p.v_dy);
+  r.get("s_c", p.s_c);
+  r.get("dynamic_confirm", p.dynamic_confirm);
+  r.get("use_feature_vector", p.use_feature_vector);
+  r.get("use_track_point", p.use_track_point);
+  r.get("use_fov_overlap", p.use_fov_overlap);
+  r.get("min_overlap_fraction", p.min_overlap_fraction);
+  r.get("max_tracks", p.max_tracks);
+  {
+    auto c = r.child("kf");
+    c.get("q_diag", p.kf.q_diag);
+    c.get("r_diag", p.kf.r_diag);
+    c.get("p0_diag", p.kf.p0_diag);
+    c.finish();
+  }
+  {
+    auto c = r.child("feature");
+    c.get("max_points", p.feature.max_points);
+    c.get("max_variance", p.feature.max_variance);
+    c.get("max_volume", p.feature.max_volume);
+    c.finish();
+  }
+  {
+    auto c = r.child("static_map");
+    auto& m = p.static_map;
+    c.get("enabled", m.enabled);
+    c.get("voxel_size", m.voxel_size);
+    c.get("radius", m.radius);
+    c.get("forget_time", m.forget_time);
+    c.get("clear_misses", m.clear_misses);
+    c.get("max_voxels", m.max_voxels);
+    c.get("max_obstacles", m.max_obstacles);
+    c.get("depth_cell_px", m.depth_cell_px);
+    c.finish();
+  }
+  r.finish();
+}
+
+PerceptionParams load_params(const std::string& file) {
+  auto r = runtime::ParamReader::from_file(file);
+  PerceptionParams p;
+  read(r, p);
+  runtime::throw_if_invalid(p.validate(), file);
+  return p;
+}
+
+}  // namespace dynavoid::perception

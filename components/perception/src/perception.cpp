@@ -1,0 +1,172 @@
+#include "dynavoid/perception/perception.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace dynavoid::perception {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+inline double ms_since(Clock::time_point& t0) {
+  const auto t1 = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  t0 = t1;
+  return ms;
+}
+const PerceptionParams& checked(const PerceptionParams& p) {
+  if (const auto v = p.validate()) throw std::invalid_argument(v->key + ": " + v->reason);
+  return p;
+}
+}  // namespace
+
+Perception::Perception(const PerceptionParams& p)
+    : p_(checked(p)), features_(p_), tracker_(p_), map_(p_.static_map) {
+  out_.obstacles.reserve(256);
+}
+
+const CameraView& Perception::previous_view(TimeS t, const CameraView& current) const {
+  // The view closest to d_t ago (Pcl_t1 of the paper); the oldest one kept while
+  // less than d_t has elapsed; the current view on the first frame.
+  int best = -1;
+  double best_err = 0;
+  for (int i = 0; i < views_size_; ++i) {
+    const StampedView& s = views_[(views_head_ + i) % kViews];
+    const double err = std::abs((t - s.t) - p_.d_t);
+    if (best < 0 || err < best_err) {
+      best = i;
+      best_err = err;
+    }
+  }
+  return best < 0 ? current : views_[(views_head_ + best) % kViews].view;
+}
+
+const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& camera_pose,
+                                       const Intrinsics& intr, double max_range) {
+  auto t_start = Clock::now();
+  auto t0 = t_start;
+  ++counters_.frames;
+  timings_ = PerceptionTimings{};
+  const TimeS t = world_cloud.stamp;
+  CameraView cur{camera_pose, intr, max_range, p_.min_depth};
+  if (!std::isfinite(t) || !valid_view(cur)) {
+    ++counters_.invalid_frames;
+    return out_;
+  }
+  if (have_last_ && !(t > last_stamp_)) {
+    ++counters_.out_of_order_frames;
+    return out_;
+  }
+
+  // --- FOV stage: drop NaN / too deep points, camera coordinates, overlap mask.
+  const ViewProjector curp(cur);
+  const ViewProjector prevp(previous_view(t, cur));
+  if (world_cloud.points.empty()) ++counters_.empty_clouds;
+  points_.clear();
+  cam_.clear();
+  overlap_.clear();
+  const bool map_on = p_.static_map.enabled;
+  if (map_on) depth_.reset(intr, p_.static_map.depth_cell_px);
+  const float zmax = static_cast<float>(max_range);
+  for (const PointRGB& q : world_cloud.points) {
+    if (!(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z))) {
+      ++counters_.nan_points;
+      continue;
+    }
+    const Eigen::Vector3f pw(q.x, q.y, q.z);
+    const Eigen::Vector3f pc = curp.to_camera(pw);
+    if (pc.z() > zmax) {
+      ++counters_.out_of_range_points;
+      continue;
+    }
+    const bool in_cur = curp.contains_camera(pc);
+    if (map_on && in_cur) {
+      const Eigen::Vector2f uv = curp.project(pc);
+      depth_.add(uv.x(), uv.y(), pc.z());
+    }
+    const bool in_overlap = !p_.use_fov_overlap || (in_cur && prevp.contains_world(pw));
+    points_.push_back(q);
+    cam_.push_back(pc);
+    overlap_.push_back(in_overlap ? 1 : 0);
+    counters_.points_in_overlap += in_overlap ? 1 : 0;
+  }
+  counters_.points_used += points_.size();
+  timings_.fov_ms = ms_since(t0);
+
+  // --- DBSCAN.
+  const int nc = dbscan_.run(points_, static_cast<float>(p_.dbscan.eps), p_.dbscan.min_pts);
+  timings_.dbscan_ms = ms_since(t0);
+
+  // --- Cluster features (counting sort of the point indices by label).
+  const auto& labels = dbscan_.labels();
+  cluster_start_.assign(static_cast<std::size_t>(nc) + 1, 0);
+  for (int l : labels)
+    if (l >= 0) ++cluster_start_[l + 1];
+  for (int c = 0; c < nc; ++c) cluster_start_[c + 1] += cluster_start_[c];
+  cursor_.assign(cluster_start_.begin(), cluster_start_.end() - 1);
+  cluster_idx_.resize(cluster_start_[nc]);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] >= 0) cluster_idx_[cursor_[labels[i]]++] = static_cast<std::uint32_t>(i);
+  counters_.noise_points += points_.size() - cluster_start_[nc];
+  counters_.clusters += static_cast<std::uint64_t>(nc);
+  map_.begin_frame();
+  clusters_.resize(static_cast<std::size_t>(nc));
+  for (int c = 0; c < nc; ++c) {
+    const std::uint32_t* idx = cluster_idx_.data() + cluster_start_[c];
+    const std::size_t n = cluster_start_[c + 1] - cluster_start_[c];
+    features_.compute(points_, cam_, overlap_, idx, n, clusters_[c]);
+    if (map_on && map_.size() > 0) {
+      // Static-map prior: sample up to 64 points; touching refreshes the voxels.
+      const std::size_t stride = std::max<std::size_t>(1, n / 64);
+      std::size_t hit = 0, tried = 0;
+      for (std::size_t k = 0; k < n; k += stride, ++tried) {
+        const auto& q = points_[idx[k]];
+        hit += map_.touch(q.x, q.y, q.z, t) ? 1 : 0;
+      }
+      clusters_[c].static_prior = 2 * hit >= tried && tried > 0;
+    }
+  }
+  timings_.features_ms = ms_since(t0);
+
+  // --- Tracking: predict (eq. 2-3), match, observe / classify / update (eq. 4-7).
+  tracker_.predict(t);
+  double kf_ms = ms_since(t0);
+  tracker_.associate(clusters_);
+  timings_.matching_ms = ms_since(t0);
+  tracker_.update(t, clusters_);
+  timings_.kf_ms = kf_ms + ms_since(t0);
+
+  // --- Output + static map fusion.
+  out_.stamp = t;
+  out_.obstacles.clear();
+  tracker_.report(out_.obstacles);
+  if (map_on) {
+    for (int c : tracker_.to_static_map()) {
+      map_.insert(points_, cluster_idx_.data() + cluster_start_[c],
+                  cluster_start_[c + 1] - cluster_start_[c], t);
+    }
+    const Eigen::Vector3d centre = camera_pose.translation();
+    map_.update_view(t, curp, intr, depth_, centre);
+    map_.extract(centre, out_.obstacles);
+  }
+  timings_.map_ms = ms_since(t0);
+
+  // Keep this view for the FOV overlap of later frames.
+  const StampedView sv{t, cur};
+  if (views_size_ < kViews) {
+    views_[(views_head_ + views_size_++) % kViews] = sv;
+  } else {
+    views_[views_head_] = sv;
+    views_head_ = (views_head_ + 1) % kViews;
+  }
+  while (views_size_ > 1 && t - views_[views_head_].t > 2.0 * p_.d_t) {
+    views_head_ = (views_head_ + 1) % kViews;
+    --views_size_;
+  }
+  have_last_ = true;
+  last_stamp_ = t;
+  timings_.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_start).count();
+  return out_;
+}
+
+}  // namespace dynavoid::perception

@@ -1,0 +1,207 @@
+#include "dynavoid/perception/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dynavoid::perception {
+
+void Track::push(const TrackSample& s) {
+  if (hist_size == kHistory) {
+    history[hist_head] = s;
+    hist_head = (hist_head + 1) % kHistory;
+  } else {
+    history[(hist_head + hist_size) % kHistory] = s;
+    ++hist_size;
+  }
+}
+
+Tracker::Tracker(const PerceptionParams& p) : p_(p) {
+  for (int i = 0; i < 6; ++i) {
+    q_(i, i) = p.kf.q_diag.size() == 6 ? p.kf.q_diag[i] : 0.0;
+    r_(i, i) = p.kf.r_diag.size() == 6 ? p.kf.r_diag[i] : 1.0;
+    p0_(i, i) = p.kf.p0_diag.size() == 6 ? p.kf.p0_diag[i] : 1.0;
+  }
+  tracks_.reserve(static_cast<std::size_t>(p.max_tracks));
+}
+
+void Tracker::predict(TimeS t) {
+  const auto before = tracks_.size();
+  std::erase_if(tracks_, [&](const Track& tr) { return t - tr.last_matched > p_.t_kf; });
+  counters_.deleted_unmatched += before - tracks_.size();
+  for (auto& tr : tracks_) {
+    const double dt = t - tr.t_filter;
+    if (dt > 0) tr.kf.predict(dt, q_);  // eq. 2, 3
+    tr.t_filter = std::max(tr.t_filter, t);
+    tr.cluster = -1;
+    tr.has_velocity_obs = false;
+  }
+}
+
+void Tracker::associate(const std::vector<ClusterObservation>& clusters) {
+  pairs_.clear();
+  const double gate2 = p_.d_m * p_.d_m;
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    const Eigen::Vector3d pred = tracks_[i].kf.position();
+    for (int k = 0; k < static_cast<int>(clusters.size()); ++k) {
+      const double d2 = (clusters[k].mean - pred).squaredNorm();
+      if (!(d2 < gate2)) continue;
+      const double cost = p_.use_feature_vector
+                              ? feature_distance(tracks_[i].feature, clusters[k].feature)
+                              : std::sqrt(d2);
+      pairs_.push_back({cost, i, k});
+    }
+  }
+  std::sort(pairs_.begin(), pairs_.end(), [&](const Pair& a, const Pair& b) {
+    if (a.cost != b.cost) return a.cost < b.cost;
+    if (tracks_[a.track].id != tracks_[b.track].id) return tracks_[a.track].id < tracks_[b.track].id;
+    return a.cluster < b.cluster;
+  });
+  cluster_track_.assign(clusters.size(), -1);
+  match_id_.assign(clusters.size(), 0);
+  for (const auto& pr : pairs_) {
+    if (cluster_track_[pr.cluster] >= 0 || tracks_[pr.track].cluster >= 0) continue;
+    cluster_track_[pr.cluster] = pr.track;
+    tracks_[pr.track].cluster = pr.cluster;
+    match_id_[pr.cluster] = tracks_[pr.track].id;
+  }
+}
+
+namespace {
+void set_observation(Track& tr, const ClusterObservation& c, const Eigen::Vector3d& position) {
+  tr.position = position;
+  tr.aabb_min_offset = c.aabb_min - position;
+  tr.aabb_max_offset = c.aabb_max - position;
+  tr.track_point_offset = (c.has_track_point ? c.track_point : c.mean) - position;
+  tr.point_count = c.point_count;
+  tr.feature = c.feature;
+}
+}  // namespace
+
+void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
+  to_map_.clear();
+  retired_.clear();
+  if (cluster_track_.size() != clusters.size()) associate(clusters);
+  const double v_dy = p_.v_dy;
+  for (auto& tr : tracks_) {
+    if (tr.cluster < 0) {
+      // Coasting (eq. 6 second branch): a dynamic track moves with its filter.
+      if (tr.cls == ObstacleClass::kDynamic) tr.position = tr.kf.position();
+      continue;
+    }
+    const ClusterObservation& c = clusters[tr.cluster];
+    tr.last_matched = t;
+    // Velocity observation from the sample closest to d_t ago.
+    if (c.observable) {
+      int best = -1;
+      double best_err = 0;
+      for (int i = 0; i < tr.hist_size; ++i) {
+        const double age = t - tr.sample(i).t;
+        if (age < 0.75 * p_.d_t || age > 2.0 * p_.d_t) continue;
+        const double err = std::abs(age - p_.d_t);
+        if (best < 0 || err < best_err) {
+          best = i;
+          best_err = err;
+        }
+      }
+      if (best >= 0) {
+        const TrackSample& s = tr.sample(best);
+        const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
+        const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
+        tr.velocity_obs = (now - then) / (t - s.t);
+        tr.has_velocity_obs = true;
+      }
+      tr.push({t, c.track_point, c.overlap_mean});
+    }
+    bool to_map = false;
+    if (tr.has_velocity_obs) {
+      const bool moving = tr.velocity_obs.norm() > v_dy;
+      if (moving || tr.cls == ObstacleClass::kDynamic) {
+        Vec6 z;
+        z << c.mean, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
+        tr.kf.update(z, r_);           // eq. 4-6
+      }
+      const bool dynamic_obs = moving && tr.kf.velocity().norm() > v_dy;
+      if (dynamic_obs) {
+        ++tr.dynamic_count;
+        tr.static_count = 0;
+      } else if (!moving) {
+        ++tr.static_count;
+        tr.dynamic_count = 0;
+      } else {
+        tr.static_count = 0;
+        tr.dynamic_count = 0;
+      }
+      if (tr.cls != ObstacleClass::kDynamic) {
+        if (tr.dynamic_count >= p_.dynamic_confirm) {
+          tr.cls = ObstacleClass::kDynamic;
+        } else if (!moving) {
+          tr.cls = ObstacleClass::kStatic;
+          to_map = tr.static_count >= p_.s_c;
+        }
+      }
+    }
+    set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.mean);
+    if (to_map) {
+      // S_c rule: abandon the filter, forward the cluster to map fusion.
+      to_map_.push_back(tr.cluster);
+      Obstacle o = make_obstacle(tr);
+      retired_.push_back(o);
+      tr.id = 0;  // marks the track for removal below
+      ++counters_.dropped_static;
+    }
+  }
+  std::erase_if(tracks_, [](const Track& tr) { return tr.id == 0; });
+
+  // New tracks for the unmatched clusters (Algorithm 1 line 4, and every later
+  // cluster that matched no filter).
+  for (int k = 0; k < static_cast<int>(clusters.size()); ++k) {
+    if (cluster_track_[k] >= 0) continue;
+    const ClusterObservation& c = clusters[k];
+    if (static_cast<int>(tracks_.size()) >= p_.max_tracks) {
+      ++counters_.overflow;
+      Track tmp;
+      tmp.kf.init(Vec6::Zero(), p0_);
+      tmp.cls = c.static_prior ? ObstacleClass::kStatic : ObstacleClass::kUnknown;
+      set_observation(tmp, c, c.mean);
+      Obstacle o = make_obstacle(tmp);
+      o.id = 0;
+      retired_.push_back(o);
+      continue;
+    }
+    Track tr;
+    tr.id = next_id_++;
+    if (next_id_ == 0) next_id_ = 1;
+    Vec6 x0;
+    x0 << c.mean, Eigen::Vector3d::Zero();
+    tr.kf.init(x0, p0_);
+    tr.cls = c.static_prior ? ObstacleClass::kStatic : ObstacleClass::kUnknown;
+    tr.t_filter = t;
+    tr.last_matched = t;
+    tr.cluster = k;
+    if (c.observable) tr.push({t, c.track_point, c.overlap_mean});
+    set_observation(tr, c, c.mean);
+    tracks_.push_back(tr);
+    ++counters_.created;
+  }
+}
+
+Obstacle Tracker::make_obstacle(const Track& tr) const {
+  Obstacle o;
+  o.id = tr.id;
+  o.cls = tr.cls;
+  o.position = tr.position;
+  o.velocity = tr.cls == ObstacleClass::kDynamic ? tr.kf.velocity() : Eigen::Vector3d::Zero();
+  o.aabb_min = tr.position + tr.aabb_min_offset;
+  o.aabb_max = tr.position + tr.aabb_max_offset;
+  o.track_point = tr.position + tr.track_point_offset;
+  o.point_count = tr.point_count;
+  o.covariance = tr.kf.P();
+  return o;
+}
+
+void Tracker::report(std::vector<Obstacle>& out) const {
+  for (const auto& tr : tracks_) out.push_back(make_obstacle(tr));
+  for (const auto& o : retired_) out.push_back(o);
+}
+
+}  // namespace dynavoid::perception

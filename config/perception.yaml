@@ -1,0 +1,38 @@
+# dynavoid-perception: parameters of the perception core (components/perception).
+# Defaults are the paper's Table 2 and section 5.1 where it gives a value.
+# Unknown keys are an error. Units: m, s, m/s.
+max_range: 8.0            # m, points deeper than this along the camera z are dropped (paper 5.1)
+min_depth: 0.1            # m, points nearer than this are outside the camera view (FOV test)
+dbscan:
+  eps: 0.3                # m, DBSCAN neighbourhood radius (paper 5.1)
+  min_pts: 18             # points within eps, itself included, for a core point (paper 5.1)
+d_m: 0.9                  # m, matching gate around the Kalman-predicted position (Table 2)
+t_kf: 0.7                 # s, a track unmatched for longer is deleted (Table 2)
+n_c: 12                   # closest points averaged into the track point (Table 2)
+alpha: 0.5                # shrink factor of the cluster's image AABB: the middle part (Table 2)
+d_t: 0.2                  # s, interval of the track-point displacement (velocity) (Table 2)
+v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
+s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)
+dynamic_confirm: 2        # consecutive dynamic classifications before a track is dynamic
+use_feature_vector: true  # match by feature distance (eq. 1) inside the d_m gate; false: nearest
+use_track_point: true     # velocity from the track point; false: from the cluster mean
+use_fov_overlap: true     # displacement only from points seen by both views (now and ~d_t ago)
+min_overlap_fraction: 0.5 # share of a cluster inside the FOV overlap for a velocity sample
+max_tracks: 128           # bound on live tracks; clusters beyond are reported untracked (id 0)
+kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px py pz vx vy vz]
+  q_diag: [0.001, 0.001, 0.001, 0.02, 0.02, 0.02]  # process noise per filter step, m^2, (m/s)^2
+  r_diag: [0.01, 0.01, 0.01, 0.04, 0.04, 0.04]     # observation noise, m^2, (m/s)^2
+  p0_diag: [0.01, 0.01, 0.01, 1.0, 1.0, 1.0]       # initial covariance of a new track
+feature:                  # normalisation of the feature vector (eq. 1) to 0-1
+  max_points: 2000        # point count / max_points
+  max_variance: 1.0       # m^2, position variance per axis / max_variance
+  max_volume: 8.0         # m^3, AABB volume / max_volume
+static_map:               # local voxel map of obstacles confirmed static
+  enabled: true           # false: no map; static obstacles are reported only while in view
+  voxel_size: 0.2         # m, voxel edge
+  radius: 6.0             # m, voxels farther from the camera are dropped
+  forget_time: 6.0        # s, voxels not seen for this long are dropped
+  clear_misses: 3         # frames a voxel in view must be seen through before it is cleared
+  max_voxels: 20000       # hard bound on the map size
+  max_obstacles: 64       # map obstacles reported per frame at most (nearest first)
+  depth_cell_px: 8        # px, cell of the coarse depth image used for clearing

@@ -1,0 +1,163 @@
+// PerceptionParams: defaults, validation, YAML reading.
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "dynavoid/perception/params.hpp"
+
+using dynavoid::perception::PerceptionParams;
+using dynavoid::runtime::ConfigError;
+using dynavoid::runtime::ParamReader;
+
+namespace {
+PerceptionParams read_text(const std::string& yaml) {
+  auto r = ParamReader::from_string(yaml, "test.yaml");
+  PerceptionParams p;
+  dynavoid::perception::read(r, p);
+  return p;
+}
+std::string error_of(const std::string& yaml) {
+  try {
+    read_text(yaml);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(PerceptionParams, DefaultsAreValidAndArePaperTable2) {
+  // GIVEN the defaults
+  const PerceptionParams p;
+  // THEN they validate and equal Table 2 / section 5.1
+  EXPECT_FALSE(p.validate().has_value());
+  EXPECT_DOUBLE_EQ(p.dbscan.eps, 0.3);
+  EXPECT_EQ(p.dbscan.min_pts, 18);
+  EXPECT_DOUBLE_EQ(p.d_m, 0.9);
+  EXPECT_DOUBLE_EQ(p.t_kf, 0.7);
+  EXPECT_EQ(p.n_c, 12);
+  EXPECT_DOUBLE_EQ(p.alpha, 0.5);
+  EXPECT_DOUBLE_EQ(p.d_t, 0.2);
+  EXPECT_DOUBLE_EQ(p.v_dy, 0.3);
+  EXPECT_EQ(p.s_c, 3);
+  EXPECT_DOUBLE_EQ(p.max_range, 8.0);
+  EXPECT_TRUE(p.use_feature_vector && p.use_track_point && p.use_fov_overlap);
+}
+
+TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
+  // GIVEN config/perception.yaml WHEN loaded THEN every value equals the default
+  const auto p = dynavoid::perception::load_params(DYNAVOID_SOURCE_DIR "/config/perception.yaml");
+  const PerceptionParams d;
+  EXPECT_EQ(p.max_range, d.max_range);
+  EXPECT_EQ(p.min_depth, d.min_depth);
+  EXPECT_EQ(p.dbscan.eps, d.dbscan.eps);
+  EXPECT_EQ(p.dbscan.min_pts, d.dbscan.min_pts);
+  EXPECT_EQ(p.d_m, d.d_m);
+  EXPECT_EQ(p.t_kf, d.t_kf);
+  EXPECT_EQ(p.n_c, d.n_c);
+  EXPECT_EQ(p.alpha, d.alpha);
+  EXPECT_EQ(p.d_t, d.d_t);
+  EXPECT_EQ(p.v_dy, d.v_dy);
+  EXPECT_EQ(p.s_c, d.s_c);
+  EXPECT_EQ(p.dynamic_confirm, d.dynamic_confirm);
+  EXPECT_EQ(p.use_feature_vector, d.use_feature_vector);
+  EXPECT_EQ(p.use_track_point, d.use_track_point);
+  EXPECT_EQ(p.use_fov_overlap, d.use_fov_overlap);
+  EXPECT_EQ(p.min_overlap_fraction, d.min_overlap_fraction);
+  EXPECT_EQ(p.max_tracks, d.max_tracks);
+  EXPECT_EQ(p.kf.q_diag, d.kf.q_diag);
+  EXPECT_EQ(p.kf.r_diag, d.kf.r_diag);
+  EXPECT_EQ(p.kf.p0_diag, d.kf.p0_diag);
+  EXPECT_EQ(p.feature.max_points, d.feature.max_points);
+  EXPECT_EQ(p.feature.max_variance, d.feature.max_variance);
+  EXPECT_EQ(p.feature.max_volume, d.feature.max_volume);
+  EXPECT_EQ(p.static_map.enabled, d.static_map.enabled);
+  EXPECT_EQ(p.static_map.voxel_size, d.static_map.voxel_size);
+  EXPECT_EQ(p.static_map.radius, d.static_map.radius);
+  EXPECT_EQ(p.static_map.forget_time, d.static_map.forget_time);
+  EXPECT_EQ(p.static_map.clear_misses, d.static_map.clear_misses);
+  EXPECT_EQ(p.static_map.max_voxels, d.static_map.max_voxels);
+  EXPECT_EQ(p.static_map.max_obstacles, d.static_map.max_obstacles);
+  EXPECT_EQ(p.static_map.depth_cell_px, d.static_map.depth_cell_px);
+}
+
+TEST(PerceptionParams, InvalidValuesNameTheKey) {
+  struct Case {
+    const char* key;
+    std::function<void(PerceptionParams&)> mutate;
+  };
+  const Case cases[] = {
+      {"max_range", [](PerceptionParams& p) { p.max_range = 0; }},
+      {"min_depth", [](PerceptionParams& p) { p.min_depth = -1; }},
+      {"dbscan.eps", [](PerceptionParams& p) { p.dbscan.eps = 0; }},
+      {"dbscan.min_pts", [](PerceptionParams& p) { p.dbscan.min_pts = 0; }},
+      {"d_m", [](PerceptionParams& p) { p.d_m = -0.1; }},
+      {"t_kf", [](PerceptionParams& p) { p.t_kf = 0; }},
+      {"n_c", [](PerceptionParams& p) { p.n_c = 0; }},
+      {"alpha", [](PerceptionParams& p) { p.alpha = 1.5; }},
+      {"alpha", [](PerceptionParams& p) { p.alpha = 0; }},
+      {"d_t", [](PerceptionParams& p) { p.d_t = 0; }},
+      {"v_dy", [](PerceptionParams& p) { p.v_dy = -1; }},
+      {"s_c", [](PerceptionParams& p) { p.s_c = 0; }},
+      {"dynamic_confirm", [](PerceptionParams& p) { p.dynamic_confirm = 0; }},
+      {"min_overlap_fraction", [](PerceptionParams& p) { p.min_overlap_fraction = 1.1; }},
+      {"max_tracks", [](PerceptionParams& p) { p.max_tracks = 0; }},
+      {"kf.q_diag", [](PerceptionParams& p) { p.kf.q_diag = {1, 1, 1, 1, 1}; }},
+      {"kf.q_diag", [](PerceptionParams& p) { p.kf.q_diag[3] = -1; }},
+      {"kf.r_diag", [](PerceptionParams& p) { p.kf.r_diag[0] = 0; }},
+      {"kf.p0_diag", [](PerceptionParams& p) { p.kf.p0_diag = {}; }},
+      {"feature.max_points", [](PerceptionParams& p) { p.feature.max_points = 0; }},
+      {"feature.max_variance", [](PerceptionParams& p) { p.feature.max_variance = 0; }},
+      {"feature.max_volume", [](PerceptionParams& p) { p.feature.max_volume = -2; }},
+      {"static_map.voxel_size", [](PerceptionParams& p) { p.static_map.voxel_size = 0; }},
+      {"static_map.radius", [](PerceptionParams& p) { p.static_map.radius = 0; }},
+      {"static_map.forget_time", [](PerceptionParams& p) { p.static_map.forget_time = 0; }},
+      {"static_map.clear_misses", [](PerceptionParams& p) { p.static_map.clear_misses = 0; }},
+      {"static_map.max_voxels", [](PerceptionParams& p) { p.static_map.max_voxels = 0; }},
+      {"static_map.max_obstacles", [](PerceptionParams& p) { p.static_map.max_obstacles = -1; }},
+      {"static_map.depth_cell_px", [](PerceptionParams& p) { p.static_map.depth_cell_px = 0; }},
+  };
+  for (const auto& c : cases) {
+    // GIVEN valid defaults WHEN one value is made invalid THEN validate names it
+    PerceptionParams p;
+    c.mutate(p);
+    const auto v = p.validate();
+    ASSERT_TRUE(v.has_value()) << c.key;
+    EXPECT_EQ(v->key, c.key);
+    EXPECT_FALSE(v->reason.empty());
+  }
+}
+
+TEST(PerceptionParams, YamlOverridesAreRead) {
+  const auto p = read_text(
+      "d_m: 1.2\nn_c: 7\nuse_track_point: false\ndbscan: {eps: 0.25, min_pts: 10}\n"
+      "kf: {q_diag: [1, 2, 3, 4, 5, 6]}\nstatic_map: {voxel_size: 0.1, enabled: false}\n");
+  EXPECT_DOUBLE_EQ(p.d_m, 1.2);
+  EXPECT_EQ(p.n_c, 7);
+  EXPECT_FALSE(p.use_track_point);
+  EXPECT_DOUBLE_EQ(p.dbscan.eps, 0.25);
+  EXPECT_EQ(p.dbscan.min_pts, 10);
+  EXPECT_DOUBLE_EQ(p.kf.q_diag[5], 6.0);
+  EXPECT_DOUBLE_EQ(p.static_map.voxel_size, 0.1);
+  EXPECT_FALSE(p.static_map.enabled);
+  EXPECT_DOUBLE_EQ(p.t_kf, 0.7);  // untouched default
+}
+
+TEST(PerceptionParams, WrongTypesAreErrorsNamingTheKey) {
+  EXPECT_NE(error_of("d_m: fast").find("test.yaml:d_m"), std::string::npos);
+  EXPECT_NE(error_of("n_c: 1.5").find("test.yaml:n_c"), std::string::npos);
+  EXPECT_NE(error_of("use_fov_overlap: maybe").find("use_fov_overlap"), std::string::npos);
+  EXPECT_NE(error_of("dbscan: {min_pts: many}").find("dbscan.min_pts"), std::string::npos);
+  EXPECT_NE(error_of("kf: {r_diag: 3}").find("kf.r_diag"), std::string::npos);
+  EXPECT_NE(error_of("static_map: 5").find("static_map"), std::string::npos);
+}
+
+TEST(PerceptionParams, UnknownKeysAreErrors) {
+  EXPECT_NE(error_of("dm: 0.9").find("test.yaml:dm: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("dbscan: {eps: 0.3, minpts: 3}").find("dbscan.minpts: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("static_map: {voxel: 0.3}").find("static_map.voxel: unknown key"),
+            std::string::npos);
+  EXPECT_EQ(error_of("d_m: 0.8"), "");
+}

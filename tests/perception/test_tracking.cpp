@@ -1,0 +1,320 @@
+// Perception end to end on hand-built scenes: matching with the feature vector
+// (paper Fig. 3), the track point (Fig. 4), S_c rule, t_kf deletion, FOV overlap,
+// static map, bad input.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dynavoid/perception/perception.hpp"
+#include "scene.hpp"
+
+using namespace dynavoid;
+using namespace dynavoid::perception;
+using namespace perception_test;
+
+namespace {
+constexpr double kFrame = 1.0 / 30.0;
+
+PerceptionParams no_map() {
+  PerceptionParams p;
+  p.static_map.enabled = false;
+  return p;
+}
+
+const Obstacle* find_id(const ObstacleSet& s, std::uint32_t id) {
+  for (const auto& o : s.obstacles)
+    if (o.id == id) return &o;
+  return nullptr;
+}
+
+int count_map(const ObstacleSet& s) {
+  int n = 0;
+  for (const auto& o : s.obstacles) n += o.from_static_map ? 1 : 0;
+  return n;
+}
+
+// Two faces at different depths: A red 0.4 x 0.4 m (81 points) at x = 5, B blue
+// 0.6 x 0.6 m (169 points) at x = 5.5, lateral positions yA, yB.
+Cloud crossing_scene(double t, double ya, double yb) {
+  std::vector<PointRGB> pts;
+  add_front_face(pts, 5.0, ya, 1.0, 0.2, 0.2, 0.05, 220, 30, 30);
+  add_front_face(pts, 5.5, yb, 1.0, 0.3, 0.3, 0.05, 30, 30, 220);
+  return cloud_at(t, pts);
+}
+
+// A receding box (1 m/s along the optical axis) seen on its slightly bulged front
+// face and on a side face whose visible length grows (self-occlusion changes).
+Cloud receding_scene(double t) {
+  std::vector<PointRGB> pts;
+  const double xf = 3.0 + 1.0 * t;
+  add_front_face(pts, xf, 0.8, 1.0, 0.3, 0.3, 0.05, 120, 120, 120, 0.5);
+  add_side_face(pts, 0.5, xf, 0.2 + 2.0 * t, 1.0, 0.3, 0.05, 120, 120, 120);
+  return cloud_at(t, pts);
+}
+}  // namespace
+
+TEST(PerceptionMatching, CrossingObstaclesStayMatchedWithFeatureVector) {
+  // GIVEN two tracks created at t = 0 (A at y = 0, B at y = 1), whose obstacles have
+  // crossed by t = 0.1 (A at y = 0.8, B at y = 0.2) before any velocity is known, so
+  // each cluster is nearer (0.54 m) to the other's predicted position than to its
+  // own (0.8 m), both inside d_m = 0.9 m
+  for (const bool use_fv : {true, false}) {
+    PerceptionParams p = no_map();
+    p.use_feature_vector = use_fv;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    per.process(crossing_scene(0.0, 0.0, 1.0), cam, intrinsics());
+    ASSERT_EQ(per.tracker().tracks().size(), 2u);
+    const std::uint32_t id_a = per.tracker().tracks()[0].id, id_b = per.tracker().tracks()[1].id;
+    ASSERT_EQ(per.tracker().tracks()[0].point_count, 81u);
+    // WHEN the crossed frame arrives
+    const auto& out = per.process(crossing_scene(0.1, 0.8, 0.2), cam, intrinsics());
+    const Obstacle* a = find_id(out, id_a);
+    const Obstacle* b = find_id(out, id_b);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(per.tracker().tracks().size(), 2u);
+    if (use_fv) {
+      // THEN with the feature vector each track keeps its obstacle
+      EXPECT_NEAR(a->position.y(), 0.8, 1e-5);
+      EXPECT_NEAR(a->position.x(), 5.0, 1e-5);
+      EXPECT_EQ(a->point_count, 81u);
+      EXPECT_NEAR(b->position.y(), 0.2, 1e-5);
+      EXPECT_EQ(b->point_count, 169u);
+    } else {
+      // THEN matching by position alone swaps them
+      EXPECT_NEAR(a->position.y(), 0.2, 1e-5);
+      EXPECT_EQ(a->point_count, 169u);
+      EXPECT_NEAR(b->position.y(), 0.8, 1e-5);
+      EXPECT_EQ(b->point_count, 81u);
+    }
+  }
+}
+
+TEST(PerceptionMatching, FeatureVectorIsNormalised) {
+  // GIVEN a red 0.4 x 0.4 face WHEN clustered THEN eq. 1's elements are in [0, 1]
+  // with the documented scales: count / 2000, volume 0 (flat), RGB mean / 255.
+  Perception per(no_map());
+  per.process(crossing_scene(0.0, 0.0, 1.0), camera_pose({0, 0, 1}), intrinsics());
+  ASSERT_EQ(per.clusters().size(), 2u);
+  const auto& f = per.clusters()[0].feature;
+  EXPECT_NEAR(f[0], 81.0 / 2000.0, 1e-12);
+  EXPECT_NEAR(f[1], 0.0, 1e-9);                       // no spread along x
+  // var of the 9 values -0.2, -0.15, ..., 0.2: 2 (0.05^2 + 0.1^2 + 0.15^2 + 0.2^2) / 9
+  EXPECT_NEAR(f[2], 2 * (0.0025 + 0.01 + 0.0225 + 0.04) / 9.0, 1e-6);
+  EXPECT_NEAR(f[4], 0.0, 1e-9);
+  EXPECT_NEAR(f[5], 220.0 / 255.0, 1e-12);
+  EXPECT_NEAR(f[7], 30.0 / 255.0, 1e-12);
+  EXPECT_NEAR(f[8], 0.0, 1e-12);
+}
+
+TEST(PerceptionTrackPoint, RecedingObstacleVelocityFromTrackPointNotMean) {
+  double vx_tp = 0, vx_mean = 0;
+  for (const bool use_tp : {true, false}) {
+    // GIVEN a box receding at 1 m/s whose visible side grows (Fig. 4)
+    PerceptionParams p = no_map();
+    p.use_track_point = use_tp;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    // WHEN observed for 0.5 s at 30 Hz
+    for (int k = 0; k <= 15; ++k) per.process(receding_scene(k * kFrame), cam, intrinsics());
+    ASSERT_EQ(per.tracker().tracks().size(), 1u);
+    const Track& tr = per.tracker().tracks()[0];
+    ASSERT_TRUE(tr.has_velocity_obs);
+    (use_tp ? vx_tp : vx_mean) = tr.velocity_obs.x();
+    if (use_tp) {
+      // THEN the track point's displacement gives the true velocity
+      EXPECT_NEAR(tr.velocity_obs.x(), 1.0, 0.02);
+      EXPECT_NEAR(tr.velocity_obs.y(), 0.0, 0.02);
+      EXPECT_NEAR(tr.velocity_obs.z(), 0.0, 0.02);
+      EXPECT_EQ(tr.cls, ObstacleClass::kDynamic);
+      const auto& o = per.obstacles().obstacles.at(0);
+      EXPECT_NEAR(o.velocity.x(), 1.0, 0.1);
+      // and the track point lies on the front face, at its closest part
+      EXPECT_NEAR(o.track_point.x(), 3.5, 0.01);
+      EXPECT_NEAR(o.track_point.y(), 0.8, 0.06);
+    }
+  }
+  // while the cluster mean drifts with the growing side face
+  EXPECT_GT(std::abs(vx_mean - 1.0), 0.3) << "mean velocity " << vx_mean;
+}
+
+TEST(PerceptionClassification, StaticObstacleIsDroppedAfterScStaticClassifications) {
+  // GIVEN a static 0.6 x 0.6 face 4 m ahead, frames at 30 Hz, map on
+  PerceptionParams p;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  auto frame = [&](int k) {
+    std::vector<PointRGB> pts;
+    add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 160, 90);
+    return per.process(cloud_at(k * kFrame, pts), cam, intrinsics());
+  };
+  // The first velocity observation needs a sample >= 0.75 d_t = 0.15 s old: frame 5
+  // (0.167 s). Static observations at frames 5, 6, 7 -> dropped at frame 7 (S_c = 3).
+  for (int k = 0; k <= 4; ++k) {
+    const auto& out = frame(k);
+    ASSERT_EQ(out.obstacles.size(), 1u);
+    EXPECT_EQ(out.obstacles[0].cls, ObstacleClass::kUnknown) << k;
+  }
+  frame(5);
+  ASSERT_EQ(per.tracker().tracks().size(), 1u);
+  EXPECT_EQ(per.tracker().tracks()[0].cls, ObstacleClass::kStatic);
+  EXPECT_EQ(per.tracker().tracks()[0].static_count, 1);
+  frame(6);
+  ASSERT_EQ(per.tracker().tracks().size(), 1u);
+  EXPECT_EQ(per.tracker().tracks()[0].static_count, 2);
+  EXPECT_EQ(per.static_map().size(), 0u);
+  // WHEN the third static classification arrives
+  const auto& out7 = frame(7);
+  // THEN the filter is dropped and the cluster is in the map, still reported once
+  EXPECT_TRUE(per.tracker().tracks().empty());
+  EXPECT_EQ(per.tracker().counters().dropped_static, 1u);
+  EXPECT_GE(per.static_map().size(), 9u);
+  ASSERT_EQ(out7.obstacles.size(), 1u);
+  EXPECT_EQ(out7.obstacles[0].cls, ObstacleClass::kStatic);
+  EXPECT_EQ(out7.obstacles[0].id, 1u);
+  EXPECT_FALSE(out7.obstacles[0].from_static_map);
+  // and the next frame's cluster starts a new track that is static from the map
+  const auto& out8 = frame(8);
+  ASSERT_EQ(out8.obstacles.size(), 1u);
+  EXPECT_EQ(out8.obstacles[0].cls, ObstacleClass::kStatic);
+  EXPECT_EQ(out8.obstacles[0].id, 2u);
+
+  // WHEN the camera turns away (90 deg left): the box is out of the FOV
+  const Pose away = camera_pose({0, 0, 1}, M_PI / 2);
+  const auto& out9 = per.process(cloud_at(9 * kFrame, {}), away, intrinsics());
+  // THEN it is still reported, from the static map, with its box
+  bool found = false;
+  for (const auto& o : out9.obstacles) {
+    if (!o.from_static_map) continue;
+    found = true;
+    EXPECT_EQ(o.cls, ObstacleClass::kStatic);
+    EXPECT_EQ(o.id, 0u);
+    EXPECT_LE(o.aabb_min.x(), 4.0 + 1e-6);
+    EXPECT_GE(o.aabb_max.x(), 4.0);
+    EXPECT_LE(o.aabb_min.y(), -0.3 + 1e-6);
+    EXPECT_GE(o.aabb_max.y(), 0.3 - 1e-6);
+    EXPECT_LE(o.aabb_min.z(), 0.7 + 1e-6);
+    EXPECT_GE(o.aabb_max.z(), 1.3 - 1e-6);
+  }
+  EXPECT_TRUE(found);
+
+  // WHEN the camera looks back and the box is gone (nothing seen there)
+  for (int k = 10; k <= 11; ++k) per.process(cloud_at(k * kFrame, {}), cam, intrinsics());
+  EXPECT_GT(per.static_map().size(), 0u);  // 2 misses < clear_misses = 3
+  const auto& out12 = per.process(cloud_at(12 * kFrame, {}), cam, intrinsics());
+  // THEN after clear_misses frames seen-through the voxels are cleared
+  EXPECT_EQ(per.static_map().size(), 0u);
+  EXPECT_EQ(count_map(out12), 0);
+}
+
+TEST(PerceptionClassification, MovingObstacleIsDynamicThenCoastsForTkf) {
+  // GIVEN a 0.5 x 0.5 face 4 m ahead moving left at 1 m/s for ~1 s
+  Perception per(no_map());
+  const Pose cam = camera_pose({0, 0, 1});
+  const int last = 29;
+  for (int k = 0; k <= last; ++k) {
+    const double t = k * kFrame;
+    std::vector<PointRGB> pts;
+    add_front_face(pts, 4.0, -0.5 + 1.0 * t, 1.0, 0.25, 0.25, 0.05, 200, 200, 40);
+    per.process(cloud_at(t, pts), cam, intrinsics());
+  }
+  // THEN it is dynamic with the true velocity
+  ASSERT_EQ(per.obstacles().obstacles.size(), 1u);
+  const Obstacle seen = per.obstacles().obstacles[0];
+  EXPECT_EQ(seen.cls, ObstacleClass::kDynamic);
+  EXPECT_NEAR(seen.velocity.y(), 1.0, 0.1);
+  EXPECT_NEAR(seen.velocity.x(), 0.0, 0.05);
+  EXPECT_NEAR(seen.position.y(), -0.5 + last * kFrame, 0.05);
+  EXPECT_GT(seen.covariance(0, 0), 0.0);
+  // WHEN it disappears, it coasts on its filter for t_kf = 0.7 s
+  const ObstacleSet* out = nullptr;
+  for (int k = last + 1; k <= last + 20; ++k)
+    out = &per.process(cloud_at(k * kFrame, {}), cam, intrinsics());
+  ASSERT_EQ(out->obstacles.size(), 1u);  // 0.667 s unmatched: still reported
+  const Obstacle& coast = out->obstacles[0];
+  EXPECT_EQ(coast.id, seen.id);
+  EXPECT_EQ(coast.cls, ObstacleClass::kDynamic);
+  EXPECT_NEAR(coast.position.y(), seen.position.y() + seen.velocity.y() * 20 * kFrame, 1e-6);
+  EXPECT_NEAR(coast.aabb_max.y() - coast.aabb_min.y(), seen.aabb_max.y() - seen.aabb_min.y(), 1e-9);
+  per.process(cloud_at((last + 21) * kFrame + 0.01, {}), cam, intrinsics());
+  // THEN after more than t_kf it is deleted
+  EXPECT_TRUE(per.obstacles().obstacles.empty());
+  EXPECT_EQ(per.tracker().counters().deleted_unmatched, 1u);
+}
+
+TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {
+  // GIVEN a camera that moves 2 m to the right between t = 0 and t = 0.2, an
+  // obstacle seen by both views (bearing -14 deg, then +14 deg) and one that only
+  // the new view sees (bearing -54 deg from the old pose, -31 deg from the new);
+  // both are curved (bulged) fronts like a torso
+  Perception per(no_map());
+  auto face_at = [](std::vector<PointRGB>& pts, double x, double y) {
+    add_front_face(pts, x, y, 1.0, 0.25, 0.25, 0.05, 100, 100, 100, 0.5);
+  };
+  std::vector<PointRGB> f0, f1;
+  face_at(f0, 4.0, -1.0);
+  face_at(f1, 4.0, -1.0);
+  face_at(f1, 2.5, -3.5);
+  per.process(cloud_at(0.0, f0), camera_pose({0, 0, 1}), intrinsics());
+  const auto& out = per.process(cloud_at(0.2, f1), camera_pose({0, -2, 1}), intrinsics());
+  // THEN both are clusters and both are reported
+  ASSERT_EQ(per.clusters().size(), 2u);
+  ASSERT_EQ(out.obstacles.size(), 2u);
+  for (const auto& c : per.clusters()) {
+    const bool old_one = c.mean.y() > -2.0;
+    EXPECT_NEAR(c.overlap_fraction, old_one ? 1.0 : 0.0, 1e-12);
+    EXPECT_EQ(c.observable, old_one);
+  }
+  for (const auto& o : out.obstacles) {
+    if (o.position.y() > -2.0)
+      EXPECT_EQ(o.cls, ObstacleClass::kStatic);  // analysed: a 0.2 s displacement of 0
+    else
+      EXPECT_EQ(o.cls, ObstacleClass::kUnknown);  // new: left out of the analysis
+  }
+}
+
+TEST(PerceptionRobustness, EmptySingleNanAndInvalidInput) {
+  Perception per(PerceptionParams{});
+  const Pose cam = camera_pose({0, 0, 1});
+  // GIVEN an empty cloud THEN nothing is reported and it is counted
+  EXPECT_TRUE(per.process(cloud_at(0.0, {}), cam, intrinsics()).obstacles.empty());
+  EXPECT_EQ(per.counters().empty_clouds, 1u);
+  // GIVEN a single point THEN it is noise, not an obstacle
+  EXPECT_TRUE(per.process(cloud_at(0.1, {{3, 0, 1}}), cam, intrinsics()).obstacles.empty());
+  EXPECT_EQ(per.counters().noise_points, 1u);
+  // GIVEN an obstacle with NaN points and points beyond max_range
+  std::vector<PointRGB> pts;
+  add_front_face(pts, 4.0, 0.0, 1.0, 0.25, 0.25, 0.05, 50, 50, 50);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 10; ++i) pts.push_back({nan, 0, 1});
+  pts.push_back({1, std::numeric_limits<float>::infinity(), 1});
+  pts.push_back({9.0f, 0, 1});
+  const auto& out = per.process(cloud_at(0.2, pts), cam, intrinsics());
+  // THEN they are dropped and counted, the obstacle is intact
+  EXPECT_EQ(per.counters().nan_points, 11u);
+  EXPECT_EQ(per.counters().out_of_range_points, 1u);
+  ASSERT_EQ(out.obstacles.size(), 1u);
+  EXPECT_EQ(out.obstacles[0].point_count, 121u);
+  EXPECT_NEAR(out.obstacles[0].position.x(), 4.0, 1e-6);
+  EXPECT_DOUBLE_EQ(out.stamp, 0.2);
+  // GIVEN a NaN pose, bad intrinsics or an old stamp THEN the frame is skipped and
+  // the previous set is returned
+  Pose bad = cam;
+  bad.translation().x() = std::nan("");
+  EXPECT_EQ(per.process(cloud_at(0.3, pts), bad, intrinsics()).stamp, 0.2);
+  Intrinsics k = intrinsics();
+  k.width = 0;
+  EXPECT_EQ(per.process(cloud_at(0.3, pts), cam, k).stamp, 0.2);
+  EXPECT_EQ(per.counters().invalid_frames, 2u);
+  EXPECT_EQ(per.process(cloud_at(0.1, pts), cam, intrinsics()).stamp, 0.2);
+  EXPECT_EQ(per.counters().out_of_order_frames, 1u);
+  EXPECT_EQ(per.obstacles().obstacles.size(), 1u);
+}
+
+TEST(PerceptionRobustness, InvalidParamsAreRejectedAtConstruction) {
+  PerceptionParams p;
+  p.d_m = 0;
+  EXPECT_THROW(Perception{p}, std::invalid_argument);
+}
