@@ -1,5 +1,6 @@
 #include "dynavoid/camera/filters.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dynavoid::camera {
@@ -13,8 +14,8 @@ inline std::int64_t fast_floor(float v) {
 inline bool in_grid(float v) {  // false for NaN too
   return std::fabs(v) < static_cast<float>(kCellCoordLimit - 1);
 }
-inline std::uint8_t mean_u8(std::uint32_t sum, std::uint32_t n) {
-  return static_cast<std::uint8_t>((sum + n / 2) / n);
+inline std::uint8_t mean_u8(std::uint32_t sum, float inv_n) {  // rounded to nearest
+  return static_cast<std::uint8_t>(std::min(255.f, static_cast<float>(sum) * inv_n + 0.5f));
 }
 }  // namespace
 
@@ -25,55 +26,41 @@ void VoxelFilter::set_voxel_size(double voxel_size) {
   inv_size_ = static_cast<float>(1.0 / voxel_size);
 }
 
-void VoxelFilter::begin(std::size_t max_points) {
-  map_.reserve(max_points);
+void VoxelFilter::begin(std::size_t max_points, int columns) {
+  // The table is sized for the voxels expected (the most seen so far + 25 %), not for
+  // max_points: a small table stays in cache. It grows when a frame needs more.
+  map_.reserve(std::min(max_points, std::max<std::size_t>(4096, most_voxels_ + most_voxels_ / 4)));
   if (acc_.capacity() < max_points) acc_.reserve(max_points);
   acc_.clear();
-  max_voxels_ = map_.capacity_keys();
-  last_key_ = ~std::uint64_t{0};
-  last_id_ = 0;
+  column_cache_.assign(static_cast<std::size_t>(std::max(columns, 0)), KeyId{});
+  max_points_ = max_points;
+  last_ = KeyId{};
   skipped_ = 0;
 }
 
-bool VoxelFilter::add(float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-  const float gx = x * inv_size_, gy = y * inv_size_, gz = z * inv_size_;
-  if (!(in_grid(gx) && in_grid(gy) && in_grid(gz))) {
-    ++skipped_;
-    return false;
-  }
-  const std::uint64_t key = pack_cell(fast_floor(gx), fast_floor(gy), fast_floor(gz));
-  std::uint32_t id;
-  if (key == last_key_) {
-    id = last_id_;  // neighbouring pixels mostly fall in the same voxel
-  } else {
-    if (acc_.size() >= max_voxels_ && map_.find(key) == CellHashMap::kNone) {
-      ++skipped_;
-      return false;
+std::uint32_t VoxelFilter::open_voxel(std::uint64_t key) {
+  if (map_.size() >= map_.capacity_keys()) {  // load factor 0.5 reached
+    if (acc_.size() < max_points_) {
+      map_.grow();
+    } else {
+      return map_.find(key);  // more points than begin() announced: no new voxel
     }
-    bool inserted = false;
-    id = map_.find_or_insert(key, static_cast<std::uint32_t>(acc_.size()), &inserted);
-    if (inserted) acc_.push_back(Accum{0, 0, 0, 0, 0, 0, 0});
-    last_key_ = key;
-    last_id_ = id;
   }
-  Accum& a = acc_[id];
-  a.sx += x;
-  a.sy += y;
-  a.sz += z;
-  a.sr += r;
-  a.sg += g;
-  a.sb += b;
-  ++a.n;
-  return true;
+  bool inserted = false;
+  const std::uint32_t id =
+      map_.find_or_insert(key, static_cast<std::uint32_t>(acc_.size()), &inserted);
+  if (inserted) acc_.push_back(Accum{0, 0, 0, 0, 0, 0, 0});
+  return id;
 }
 
 void VoxelFilter::finish(std::vector<PointRGB>& out) {
+  most_voxels_ = std::max(most_voxels_, acc_.size());
   out.resize(acc_.size());
   for (std::size_t i = 0; i < acc_.size(); ++i) {
     const Accum& a = acc_[i];
     const float inv_n = 1.f / static_cast<float>(a.n);
     out[i] = PointRGB{a.sx * inv_n,         a.sy * inv_n,         a.sz * inv_n,
-                      mean_u8(a.sr, a.n), mean_u8(a.sg, a.n), mean_u8(a.sb, a.n)};
+                      mean_u8(a.sr, inv_n), mean_u8(a.sg, inv_n), mean_u8(a.sb, inv_n)};
   }
 }
 
@@ -106,37 +93,68 @@ bool RadiusOutlierFilter::cell_coords(float x, float y, float z, std::int64_t c[
 }
 
 namespace {
-// Collects the ids of the existing cells among the 27 around (cx, cy, cz), own first.
+// The 26 neighbour offsets, nearest first (6 faces, 12 edges, 8 corners): the cells
+// most likely to hold neighbours are scanned first, so counting stops earlier.
+struct Offsets {
+  std::int8_t d[26][3];
+  constexpr Offsets() : d{} {
+    int n = 0;
+    for (int manhattan = 1; manhattan <= 3; ++manhattan)
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int m = (dx != 0) + (dy != 0) + (dz != 0);
+            if (m != manhattan) continue;
+            d[n][0] = static_cast<std::int8_t>(dx);
+            d[n][1] = static_cast<std::int8_t>(dy);
+            d[n][2] = static_cast<std::int8_t>(dz);
+            ++n;
+          }
+  }
+};
+constexpr Offsets kOffsets;
+
+// Collects the ids of the existing cells among the 27 around cell c, own first.
+// Returns their number; *population = total points in them.
 inline int neighbour_cells(const CellHashMap& cells, std::uint32_t own, const std::int32_t* c,
-                           std::uint32_t out[27]) {
+                           const std::uint32_t* cell_start, std::uint32_t out[27],
+                           std::uint32_t* population) {
   int n = 0;
   out[n++] = own;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        const std::uint32_t id = cells.find(pack_cell(c[0] + dx, c[1] + dy, c[2] + dz));
-        if (id != CellHashMap::kNone) out[n++] = id;
-      }
+  std::uint32_t pop = cell_start[own + 1] - cell_start[own];
+  for (const auto& o : kOffsets.d) {
+    const std::uint32_t id = cells.find(pack_cell(c[0] + o[0], c[1] + o[1], c[2] + o[2]));
+    if (id != CellHashMap::kNone) {
+      out[n++] = id;
+      pop += cell_start[id + 1] - cell_start[id];
+    }
+  }
+  *population = pop;
   return n;
+}
+
+// Points of sorted slots [b, e) within r2 of (px, py, pz), the query itself included.
+inline int count_within(const float* xs, const float* ys, const float* zs, std::uint32_t b,
+                        std::uint32_t e, float px, float py, float pz, float r2) {
+  int count = 0;
+  for (std::uint32_t q = b; q < e; ++q) {
+    const float dx = xs[q] - px, dy = ys[q] - py, dz = zs[q] - pz;
+    count += (dx * dx + dy * dy + dz * dz <= r2) ? 1 : 0;
+  }
+  return count;
 }
 }  // namespace
 
 int RadiusOutlierFilter::count_in_neighbourhood(std::uint32_t cell, std::uint32_t self_pos,
                                                 int cap) const {
-  std::uint32_t nb[27];
-  const int nn = neighbour_cells(cells_, cell, &cell_xyz_[3 * cell], nb);
-  const float* s = &sorted_xyz_[3 * self_pos];
-  int count = 0;
-  for (int k = 0; k < nn; ++k) {
-    for (std::uint32_t q = cell_start_[nb[k]]; q < cell_start_[nb[k] + 1]; ++q) {
-      const float dx = sorted_xyz_[3 * q] - s[0];
-      const float dy = sorted_xyz_[3 * q + 1] - s[1];
-      const float dz = sorted_xyz_[3 * q + 2] - s[2];
-      if (q != self_pos && dx * dx + dy * dy + dz * dz <= r2_ && ++count >= cap) return count;
-    }
-  }
-  return count;
+  std::uint32_t nb[27], pop = 0;
+  const int nn = neighbour_cells(cells_, cell, &cell_xyz_[3 * cell], cell_start_.data(), nb, &pop);
+  int count = -1;  // the query point counts itself once
+  for (int k = 0; k < nn && count < cap; ++k)
+    count += count_within(xs_.data(), ys_.data(), zs_.data(), cell_start_[nb[k]],
+                          cell_start_[nb[k] + 1], xs_[self_pos], ys_[self_pos], zs_[self_pos],
+                          r2_);
+  return std::min(count, cap);
 }
 
 std::size_t RadiusOutlierFilter::apply(std::span<const PointRGB> in, std::vector<PointRGB>& out) {
@@ -180,46 +198,37 @@ std::size_t RadiusOutlierFilter::apply(std::span<const PointRGB> in, std::vector
     acc += cnt;
   }
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  sorted_xyz_.resize(3 * static_cast<std::size_t>(acc));
+  xs_.resize(acc);
+  ys_.resize(acc);
+  zs_.resize(acc);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = point_cell_[i];
     if (c == CellHashMap::kNone) continue;
     const std::uint32_t pos = fill_[c]++;
     sorted_pos_[i] = pos;
-    sorted_xyz_[3 * pos] = in[i].x;
-    sorted_xyz_[3 * pos + 1] = in[i].y;
-    sorted_xyz_[3 * pos + 2] = in[i].z;
+    xs_[pos] = in[i].x;
+    ys_[pos] = in[i].y;
+    zs_[pos] = in[i].z;
   }
   // 3. Count neighbours cell by cell (neighbour cells looked up once per cell),
-  //    stopping at min_neighbours. keep_ is indexed by sorted slot here.
-  std::vector<std::uint8_t>& keep_sorted = keep_;
+  //    stopping as soon as min_neighbours is reached. keep_ is by sorted slot here.
+  const int need = min_neighbours_ + 1;  // the point itself is counted once
   for (std::uint32_t c = 0; c < ncells; ++c) {
-    std::uint32_t nb[27];
-    const int nn = neighbour_cells(cells_, c, &cell_xyz_[3 * c], nb);
+    std::uint32_t nb[27], pop = 0;
+    const int nn = neighbour_cells(cells_, c, &cell_xyz_[3 * c], cell_start_.data(), nb, &pop);
+    if (static_cast<int>(pop) < need) continue;  // too few points around: all outliers
     for (std::uint32_t p = cell_start_[c]; p < cell_start_[c + 1]; ++p) {
-      const float px = sorted_xyz_[3 * p], py = sorted_xyz_[3 * p + 1], pz = sorted_xyz_[3 * p + 2];
       int count = 0;
-      if (count >= min_neighbours_) {
-        keep_sorted[p] = 1;
-        continue;
-      }
-      for (int k = 0; k < nn; ++k) {
-        const std::uint32_t end = cell_start_[nb[k] + 1];
-        for (std::uint32_t q = cell_start_[nb[k]]; q < end; ++q) {
-          const float dx = sorted_xyz_[3 * q] - px;
-          const float dy = sorted_xyz_[3 * q + 1] - py;
-          const float dz = sorted_xyz_[3 * q + 2] - pz;
-          if (dx * dx + dy * dy + dz * dz <= r2_ && q != p) ++count;
-        }
-        if (count >= min_neighbours_) break;
-      }
-      keep_sorted[p] = count >= min_neighbours_ ? 1 : 0;
+      for (int k = 0; k < nn && count < need; ++k)
+        count += count_within(xs_.data(), ys_.data(), zs_.data(), cell_start_[nb[k]],
+                              cell_start_[nb[k] + 1], xs_[p], ys_[p], zs_[p], r2_);
+      keep_[p] = count >= need ? 1 : 0;
     }
   }
   // 4. Output in input order.
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
-    if (point_cell_[i] != CellHashMap::kNone && keep_sorted[sorted_pos_[i]]) out.push_back(in[i]);
+    if (point_cell_[i] != CellHashMap::kNone && keep_[sorted_pos_[i]]) out.push_back(in[i]);
   return out.size();
 }
 

@@ -38,7 +38,7 @@ FrameStatus check_frame(const DepthFrameView& f, const CameraParams& p) {
 
 namespace {
 
-// Calls sink(x, y, z, r, g, b) for every pixel with depth != 0 whose range is in
+// Calls sink(x, y, z, r, g, b, u) for every pixel with depth != 0 whose range is in
 // [sqrt(min_r2), sqrt(max_r2)). col[u] = (u - cx) / fx, row[v] = (v - cy) / fy.
 // Returns the number of pixels with depth != 0.
 template <class Sink>
@@ -69,7 +69,7 @@ std::size_t for_each_point(const DepthFrameView& f, const float* col, const floa
         g = c[1];
         b = bgr ? c[0] : c[2];
       }
-      sink(x, y, z, r, g, b);
+      sink(x, y, z, r, g, b, u);
     }
   }
   return valid;
@@ -94,9 +94,8 @@ std::size_t deproject(const DepthFrameView& f, double min_range, double max_rang
   fill_tables(f.intrinsics, col, row);
   out.clear();
   for_each_point(f, col.data(), row.data(), sq_limit(min_range), sq_limit(max_range),
-                 [&](float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-                   out.push_back(PointRGB{x, y, z, r, g, b});
-                 });
+                 [&](float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b,
+                     int) { out.push_back(PointRGB{x, y, z, r, g, b}); });
   return out.size();
 }
 
@@ -124,12 +123,12 @@ FrameStatus FrameProcessor::process(const DepthFrameView& frame, Cloud& out) {
                                                       : std::numeric_limits<float>::infinity();
   std::size_t kept = 0;
   if (params_.enable_voxel_filter) {
-    voxel_.begin(stats_.pixels);
+    voxel_.begin(stats_.pixels, k.width);
     stats_.depth_valid = for_each_point(
         frame, col_.data(), row_.data(), min_r2, max_r2,
-        [&](float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+        [&](float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b, int u) {
           ++kept;
-          voxel_.add(x, y, z, r, g, b);
+          voxel_.add(x, y, z, r, g, b, u);
         });
     voxel_.finish(stage_);
     stats_.skipped += voxel_.skipped();
@@ -140,7 +139,7 @@ FrameStatus FrameProcessor::process(const DepthFrameView& frame, Cloud& out) {
     stage_.clear();
     stats_.depth_valid = for_each_point(
         frame, col_.data(), row_.data(), min_r2, max_r2,
-        [&](float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+        [&](float x, float y, float z, std::uint8_t r, std::uint8_t g, std::uint8_t b, int) {
           stage_.push_back(PointRGB{x, y, z, r, g, b});
         });
     stats_.after_distance = stage_.size();

@@ -23,48 +23,51 @@ class CellHashMap {
  public:
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
-  /// Makes room for at least n distinct keys at load factor <= 0.5 (may allocate;
-  /// call between frames). Clears the map.
+  /// Makes room for at least n distinct keys at load factor <= 0.5 (allocates only
+  /// when n exceeds every earlier request; call between frames). Clears the map.
   void reserve(std::size_t n) {
-    std::size_t cap = 16;
+    std::size_t cap = 64;
     while (cap < 2 * n) cap <<= 1;
-    if (cap > keys_.size()) {
-      keys_.assign(cap, kEmptyKey);
-      vals_.assign(cap, kNone);
-      used_.clear();
-      used_.reserve(cap / 2);
-      mask_ = cap - 1;
-      shift_ = 64;
-      for (std::size_t c = cap; c > 1; c >>= 1) --shift_;
+    if (cap > slots_.size()) {
+      allocate(cap);
     } else {
       clear();
     }
   }
 
+  /// Doubles the capacity keeping every key and id (allocates: used only when a
+  /// frame has more distinct keys than any before it).
+  void grow() {
+    std::vector<Slot> old;
+    old.reserve(used_.size());
+    for (std::uint32_t s : used_) old.push_back(slots_[s]);
+    allocate(2 * slots_.size());
+    bool inserted = false;
+    for (const Slot& s : old) find_or_insert(s.key, s.val, &inserted);
+  }
+
   /// Removes every key (cost proportional to the number of keys inserted).
   void clear() {
-    for (std::uint32_t s : used_) {
-      keys_[s] = kEmptyKey;
-      vals_[s] = kNone;
-    }
+    for (std::uint32_t s : used_) slots_[s] = Slot{};
     used_.clear();
   }
 
   std::size_t size() const { return used_.size(); }
-  std::size_t capacity_keys() const { return keys_.size() / 2; }
+  std::size_t capacity_keys() const { return slots_.size() / 2; }
 
   /// Returns the id of key, inserting `next_id` when absent (then *inserted = true).
-  /// Precondition: size() < capacity_keys().
+  /// Precondition: size() < capacity_keys() (or the key is present).
   std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t next_id, bool* inserted) {
     std::size_t s = slot_of(key);
     while (true) {
-      if (keys_[s] == key) {
+      Slot& sl = slots_[s];
+      if (sl.key == key) {
         *inserted = false;
-        return vals_[s];
+        return sl.val;
       }
-      if (keys_[s] == kEmptyKey) {
-        keys_[s] = key;
-        vals_[s] = next_id;
+      if (sl.key == kEmptyKey) {
+        sl.key = key;
+        sl.val = next_id;
         used_.push_back(static_cast<std::uint32_t>(s));
         *inserted = true;
         return next_id;
@@ -75,23 +78,42 @@ class CellHashMap {
 
   /// The id of key, or kNone.
   std::uint32_t find(std::uint64_t key) const {
-    if (keys_.empty()) return kNone;
+    if (slots_.empty()) return kNone;
     std::size_t s = slot_of(key);
     while (true) {
-      if (keys_[s] == key) return vals_[s];
-      if (keys_[s] == kEmptyKey) return kNone;
+      const Slot& sl = slots_[s];
+      if (sl.key == key) return sl.val;
+      if (sl.key == kEmptyKey) return kNone;
       s = (s + 1) & mask_;
     }
   }
 
  private:
   static constexpr std::uint64_t kEmptyKey = ~std::uint64_t{0};  // never produced by pack_cell
+  struct Slot {  // key and id side by side: one cache line access per probe
+    std::uint64_t key = kEmptyKey;
+    std::uint32_t val = kNone;
+  };
+
+  void allocate(std::size_t cap) {
+    slots_.assign(cap, Slot{});
+    used_.clear();
+    used_.reserve(cap / 2);
+    mask_ = cap - 1;
+    shift_ = 64;
+    for (std::size_t c = cap; c > 1; c >>= 1) --shift_;
+  }
+  // Four cells adjacent along x share one 64-byte line of slots (4 x 16 B): the
+  // block (key >> 2) is hashed, the low two bits of x pick the slot inside it. Points
+  // arrive in image order, so a new cell is usually next to the previous one and its
+  // slot is already in cache.
   std::size_t slot_of(std::uint64_t key) const {
-    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
+    const std::size_t block =
+        static_cast<std::size_t>(((key >> 2) * 0x9E3779B97F4A7C15ull) >> (shift_ + 2));
+    return ((block << 2) | static_cast<std::size_t>(key & 3)) & mask_;
   }
 
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> vals_;
+  std::vector<Slot> slots_;
   std::vector<std::uint32_t> used_;
   std::size_t mask_ = 0;
   int shift_ = 64;
