@@ -109,7 +109,11 @@ TEST(CameraParams, ReadsYamlAndRejectsWrongTypesAndUnknownKeys) {
 }
 
 TEST(CameraParams, ShippedConfigFileIsCompleteAndValid) {
-  auto r = runtime::ParamReader::from_file(DYNAVOID_SOURCE_DIR "/config/camera.yaml");
+  // The file also holds the node's own keys (topics, camera); they are the node's
+  // to check. Every other key must be one of ours.
+  YAML::Node root = YAML::LoadFile(DYNAVOID_SOURCE_DIR "/config/camera.yaml");
+  for (const char* node_key : {"topics", "camera"}) root.remove(node_key);
+  runtime::ParamReader r(root, "camera.yaml");
   CameraParams p;
   p.voxel_size = 123;  // must be overwritten by the file
   read(r, p);

@@ -122,7 +122,11 @@ TEST(EgomotionParams, ReadsYamlRejectsWrongTypesAndUnknownKeys) {
 }
 
 TEST(EgomotionParams, ShippedConfigFileIsCompleteAndValid) {
-  auto r = runtime::ParamReader::from_file(DYNAVOID_SOURCE_DIR "/config/egomotion.yaml");
+  // The file also holds the node's own keys (topics, camera); they are the node's
+  // to check. Every other key must be one of ours.
+  YAML::Node root = YAML::LoadFile(DYNAVOID_SOURCE_DIR "/config/egomotion.yaml");
+  for (const char* node_key : {"topics", "camera"}) root.remove(node_key);
+  runtime::ParamReader r(root, "egomotion.yaml");
   EgomotionParams p;
   p.omega_max = 99;
   read(r, p);
