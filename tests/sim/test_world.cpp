@@ -1,0 +1,202 @@
+// World: motion laws, human gait, crossers, determinism, collisions, oracle.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dynavoid/sim/simulator.hpp"
+
+using namespace dynavoid::sim;
+using Eigen::Vector3d;
+
+namespace {
+const char* kCrossing = R"(
+name: det
+seed: 42
+duration_s: 30
+mission: {waypoints: [[20, 0, 1.2], [0, 0, 1.2]]}
+obstacles:
+  - {shape: human, height: 1.75, width: 0.5, center: [5, -2, 0.875],
+     motion: {type: reciprocate, to: [5, 2, 0.875], speed: 1.2}}
+crossers:
+  count: 20
+  speed: [1, 3]
+  shape: {shape: ellipsoid, size: [0.5, 0.5, 1.8]}
+  region: {min: [2, -6, 0.9], max: [18, 6, 0.9]}
+)";
+}  // namespace
+
+TEST(SimWorld, MotionLawsByHand) {
+  MotionSpec line;
+  line.type = MotionKind::kLine;
+  line.velocity = {1, 2, 0};
+  EXPECT_TRUE(sample_motion(line, {1, 1, 1}, 2.0).p.isApprox(Vector3d(3, 5, 1)));
+  // Reciprocate 0 -> 4 m at 2 m/s: period 4 s; at 3 s it is back at 2 m going -x.
+  MotionSpec rec;
+  rec.type = MotionKind::kReciprocate;
+  rec.to = {4, 0, 0};
+  rec.speed = 2;
+  const MotionSample r = sample_motion(rec, {0, 0, 0}, 3.0);
+  EXPECT_TRUE(r.p.isApprox(Vector3d(2, 0, 0)));
+  EXPECT_TRUE(r.v.isApprox(Vector3d(-2, 0, 0)));
+  rec.phase = 0.25;  // a quarter cycle = 2 m ahead
+  EXPECT_TRUE(sample_motion(rec, {0, 0, 0}, 0.0).p.isApprox(Vector3d(2, 0, 0)));
+  // Waypoint loop (0,0) -> (2,0) -> (2,2) -> back, 1 m/s: at 3 s at (2, 1) moving +y.
+  MotionSpec wp;
+  wp.type = MotionKind::kWaypoints;
+  wp.points = {{2, 0, 0}, {2, 2, 0}};
+  wp.speed = 1;
+  const MotionSample w = sample_motion(wp, {0, 0, 0}, 3.0);
+  EXPECT_TRUE(w.p.isApprox(Vector3d(2, 1, 0)));
+  EXPECT_TRUE(w.v.isApprox(Vector3d(0, 1, 0)));
+}
+
+TEST(SimWorld, HumanFacesItsMotionAndItsSilhouetteDeforms) {
+  const Scenario s = load_scenario_from_string(R"(
+name: h
+obstacles:
+  - {shape: human, height: 1.8, width: 0.5, center: [5, 0, 0.9],
+     motion: {type: line, velocity: [0, 1.2, 0]}}
+  - {shape: human, height: 1.8, width: 0.5, center: [5, 5, 0.9]}
+)");
+  World w(s);
+  // Height spans the feet to the head top.
+  EXPECT_NEAR(w.obstacles()[1].aabb_min.z(), 0.0, 1e-9);
+  EXPECT_NEAR(w.obstacles()[1].aabb_max.z(), 1.8, 1e-9);
+  double min_depth = 1e9, max_depth = 0;
+  for (int i = 0; i < 60; ++i) {
+    w.update(i * 0.05);
+    const ObstacleState& o = w.obstacles()[0];
+    EXPECT_NEAR(o.yaw, M_PI / 2, 1e-9);  // walking +y faces +y
+    // Extent along the walking direction grows and shrinks with the legs' swing.
+    const double depth = o.aabb_max.y() - o.aabb_min.y();
+    min_depth = std::min(min_depth, depth);
+    max_depth = std::max(max_depth, depth);
+  }
+  EXPECT_GT(max_depth - min_depth, 0.3);
+  EXPECT_EQ(w.obstacles()[0].part_end - w.obstacles()[0].part_begin, 6u);
+  // The standing one does not deform.
+  w.update(0.5);
+  const double a = w.obstacles()[1].aabb_max.x() - w.obstacles()[1].aabb_min.x();
+  w.update(1.0);
+  EXPECT_NEAR(w.obstacles()[1].aabb_max.x() - w.obstacles()[1].aabb_min.x(), a, 1e-12);
+}
+
+TEST(SimWorld, CrossersCrossTheMissionPathInsideTheRegion) {
+  const Scenario s = load_scenario_from_string(kCrossing);
+  const auto specs = expand_obstacles(s);
+  ASSERT_EQ(specs.size(), 21u);
+  for (std::size_t i = 1; i < specs.size(); ++i) {
+    const ObstacleSpec& c = specs[i];
+    EXPECT_EQ(c.shape, ShapeKind::kEllipsoid);
+    ASSERT_EQ(c.motion.type, MotionKind::kReciprocate);
+    EXPECT_GE(c.motion.speed, 1.0);
+    EXPECT_LE(c.motion.speed, 3.0);
+    for (const auto& p : {c.center, c.motion.to}) {
+      EXPECT_GE(p[0], 2 - 1e-9);
+      EXPECT_LE(p[0], 18 + 1e-9);
+      EXPECT_GE(p[1], -6 - 1e-9);
+      EXPECT_LE(p[1], 6 + 1e-9);
+    }
+    // Across the path (the path runs along x): within 25 deg of the y axis, and
+    // the two ends lie on opposite sides of y = 0.
+    const Vector3d d(c.motion.to[0] - c.center[0], c.motion.to[1] - c.center[1], 0);
+    EXPECT_GE(std::abs(d.normalized().y()), std::cos(25.0 * M_PI / 180) - 1e-9);
+    EXPECT_LT(c.center[1] * c.motion.to[1], 0);
+    ASSERT_TRUE(c.color.has_value());
+  }
+}
+
+TEST(SimWorld, SameSeedSameRunDifferentSeedDifferentRun) {
+  const Scenario s = load_scenario_from_string(kCrossing);
+  Scenario s2 = s;
+  s2.seed = 43;
+  Simulator a(s, SimParams{}), b(s, SimParams{}), c(s2, SimParams{});
+  bool differs = false;
+  int frames = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const bool fa = a.step().frame;
+    b.step();
+    c.step();
+    if (!fa) continue;
+    ++frames;
+    const auto& ga = a.ground_truth().obstacles;
+    const auto& gb = b.ground_truth().obstacles;
+    ASSERT_EQ(ga.size(), gb.size());
+    for (std::size_t k = 0; k < ga.size(); ++k) {
+      ASSERT_EQ(ga[k].centroid, gb[k].centroid);
+      ASSERT_EQ(ga[k].velocity, gb[k].velocity);
+      ASSERT_EQ(ga[k].visible_pixels, gb[k].visible_pixels);
+    }
+    ASSERT_EQ(a.frame().depth_mm, b.frame().depth_mm);
+    for (std::size_t k = 1; k < ga.size(); ++k)
+      differs = differs || ga[k].centroid != c.ground_truth().obstacles[k].centroid;
+  }
+  EXPECT_EQ(frames, 90);  // 3 s at 30 fps
+  EXPECT_TRUE(differs);
+}
+
+TEST(SimWorld, CollisionIsOneEventPerContactEpisode) {
+  // GIVEN a hovering vehicle (r 0.25) at (0,0,1.2) and a 0.3 m ball coming at 1 m/s
+  // from x = 3; a static box whose face is 1.5 m away on the side.
+  const Scenario s = load_scenario_from_string(R"(
+name: col
+duration_s: 10
+vehicle: {start: [0, 0, 1.2], radius: 0.25}
+obstacles:
+  - {shape: sphere, radius: 0.3, center: [3, 0, 1.2], motion: {type: line, velocity: [-1, 0, 0]}}
+  - {shape: box, size: [1, 1, 1], center: [0, 2, 1.2]}
+)");
+  Simulator sim(s, SimParams{});
+  // THEN before contact the clearance is the box's: 1.5 - 0.25 = 1.25 m
+  for (int i = 0; i < 250; ++i) sim.step();  // 0.5 s: ball centre at 2.5 (clearance 1.95)
+  EXPECT_NEAR(sim.min_clearance(), 1.25, 1e-6);
+  EXPECT_TRUE(sim.collisions().empty());
+  // WHEN it runs through (contact from t = 3 - 0.55 = 2.45 s to 3.55 s)
+  while (sim.now() < 6.0) sim.step();
+  // THEN exactly one event, with the ball's id, at 2.45 s
+  ASSERT_EQ(sim.collisions().size(), 1u);
+  EXPECT_EQ(sim.collisions()[0].obstacle_id, 1u);
+  EXPECT_NEAR(sim.collisions()[0].t, 2.45, 0.003);
+  EXPECT_NEAR(sim.collisions()[0].penetration, -0.55, 0.01);  // centres coincide at 3 s
+  EXPECT_NEAR(sim.min_clearance(), -0.55, 0.01);
+  EXPECT_EQ(sim.ground_truth().collisions, 1u);
+}
+
+TEST(SimWorld, OracleSeesTheFovAndKeepsALeaverFor0_7s) {
+  const Scenario s = load_scenario_from_string(R"(
+name: oracle
+perception: oracle
+obstacles:
+  - {shape: sphere, radius: 0.3, center: [5, 0, 1.2]}
+  - {shape: sphere, radius: 0.3, center: [-5, 0, 1.2]}
+  - {shape: sphere, radius: 0.3, center: [4, 0, 1.2], motion: {type: line, velocity: [0, 10, 0]}}
+  - {shape: box, size: [1, 1, 1], center: [12, 0, 1.2]}
+)");
+  Simulator sim(s, SimParams{});
+  auto run_to = [&](double t) {
+    bool frame = false;
+    do frame = sim.step().frame;
+    while (sim.now() < t - 1e-9 || !frame);
+  };
+  run_to(0.1);
+  const auto& o = sim.oracle().obstacles;
+  // In view: the static ball ahead (1) and the mover (3); not the one behind or the
+  // box beyond 8 m.
+  ASSERT_EQ(o.size(), 2u);
+  EXPECT_EQ(o[0].id, 1u);
+  EXPECT_EQ(o[0].cls, dynavoid::ObstacleClass::kStatic);
+  EXPECT_TRUE(o[0].position.isApprox(Vector3d(5, 0, 1.2)));
+  EXPECT_NEAR(o[0].aabb_min.x(), 4.7, 1e-9);
+  EXPECT_EQ(o[1].id, 3u);
+  EXPECT_EQ(o[1].cls, dynavoid::ObstacleClass::kDynamic);
+  EXPECT_TRUE(o[1].velocity.isApprox(Vector3d(0, 10, 0)));
+  EXPECT_DOUBLE_EQ(sim.oracle().stamp, sim.ground_truth().stamp);
+  // The mover's AABB leaves the frustum at y > 4.3 tan(42.6 deg) + 0.3 = 4.254 m (t = 0.425 s):
+  run_to(1.0);  // 0.575 s after: kept with its last state
+  ASSERT_EQ(sim.oracle().obstacles.size(), 2u);
+  EXPECT_LT(sim.oracle().obstacles[1].position.y(), 4.6);
+  EXPECT_FALSE(sim.ground_truth().obstacles[2].in_fov);
+  run_to(1.3);  // 0.875 s after: dropped
+  ASSERT_EQ(sim.oracle().obstacles.size(), 1u);
+  EXPECT_EQ(sim.oracle().obstacles[0].id, 1u);
+}
