@@ -12,3 +12,5 @@ add_library(dynavoid_perception_core
 target_include_directories(dynavoid_perception_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dynavoid_perception_core PUBLIC dynavoid_common dynavoid_config Eigen3::Eigen)
 dynavoid_warnings(dynavoid_perception_core)
+# The DBSCAN distance loops are written to auto-vectorise; -O3 lets GCC do it.
+set_source_files_properties(src/dbscan.cpp PROPERTIES COMPILE_OPTIONS -O3)

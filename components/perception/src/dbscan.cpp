@@ -110,9 +110,11 @@ int Dbscan::run(const std::vector<PointRGB>& points, float eps, int min_pts) {
     const std::int64_t cx = static_cast<std::int64_t>((k >> 42) & 0x1FFFFF) - kCellBias;
     const std::int64_t cy = static_cast<std::int64_t>((k >> 21) & 0x1FFFFF) - kCellBias;
     const std::int64_t cz = static_cast<std::int64_t>(k & 0x1FFFFF) - kCellBias;
+    nb_cells_.push_back(static_cast<std::uint32_t>(c));  // own cell first (early exit)
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
           const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
           if (x < -kCellBias || x >= kCellBias || y < -kCellBias || y >= kCellBias ||
               z < -kCellBias || z >= kCellBias)
@@ -125,42 +127,93 @@ int Dbscan::run(const std::vector<PointRGB>& points, float eps, int min_pts) {
 
   // 4. Core points (neighbour count with early exit at min_pts).
   core_.assign(n, 0);
-  const std::size_t need = static_cast<std::size_t>(min_pts);
+  const int need = min_pts;
   for (std::size_t c = 0; c < ncell; ++c) {
     for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
       const float x = sx_[s], y = sy_[s], z = sz_[s];
-      std::size_t count = 0;
+      int count = 0;
       for (std::uint32_t b = nb_start_[c]; b < nb_start_[c + 1] && count < need; ++b) {
         const std::uint32_t cn = nb_cells_[b];
-        const std::uint32_t e = cell_start_[cn + 1];
-        for (std::uint32_t j = cell_start_[cn]; j < e; ++j) {
-          const float dx = sx_[j] - x, dy = sy_[j] - y, dz = sz_[j] - z;
-          count += (dx * dx + dy * dy + dz * dz <= eps2) ? 1u : 0u;
+        const int j0 = static_cast<int>(cell_start_[cn]), e = static_cast<int>(cell_start_[cn + 1]);
+        const float* px = sx_.data();
+        const float* py = sy_.data();
+        const float* pz = sz_.data();
+        int cnt = 0;  // branch-free, vectorisable
+        for (int j = j0; j < e; ++j) {
+          const float dx = px[j] - x, dy = py[j] - y, dz = pz[j] - z;
+          cnt += (dx * dx + dy * dy + dz * dz <= eps2) ? 1 : 0;
         }
+        count += cnt;
       }
       core_[s] = count >= need ? 1 : 0;
     }
   }
 
-  // 5. Union-find over eps-linked core pairs (each pair visited once).
+  // 5. Union-find over eps-linked core pairs.
+  //  a) pairs inside each cell; a cell whose cores then share one set is "uniform"
+  //     (it stays so: sets only merge);
+  //  b) pairs of neighbouring cells (each pair once): two uniform cells already in
+  //     one set are skipped, two uniform cells in different sets need only one
+  //     eps-close core pair (search stops at the first); otherwise every pair.
   parent_.resize(n);
   for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<int>(i);
+  auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  };
+  auto close = [&](std::uint32_t a, std::uint32_t b) {
+    const float dx = sx_[b] - sx_[a], dy = sy_[b] - sy_[a], dz = sz_[b] - sz_[a];
+    return dx * dx + dy * dy + dz * dz <= eps2;
+  };
+  cell_rep_.assign(ncell, -1);      // a core point of the cell, -1 when none
+  cell_uniform_.assign(ncell, 0);
   for (std::size_t c = 0; c < ncell; ++c) {
-    for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+    const std::uint32_t b0 = cell_start_[c], e = cell_start_[c + 1];
+    for (std::uint32_t s = b0; s < e; ++s) {
       if (!core_[s]) continue;
-      const float x = sx_[s], y = sy_[s], z = sz_[s];
-      for (std::uint32_t b = nb_start_[c]; b < nb_start_[c + 1]; ++b) {
-        const std::uint32_t cn = nb_cells_[b];
-        if (cn < c) continue;
-        const std::uint32_t e = cell_start_[cn + 1];
-        const std::uint32_t j0 = cn == c ? s + 1 : cell_start_[cn];
-        for (std::uint32_t j = j0; j < e; ++j) {
-          if (!core_[j]) continue;
-          const float dx = sx_[j] - x, dy = sy_[j] - y, dz = sz_[j] - z;
-          if (dx * dx + dy * dy + dz * dz > eps2) continue;
-          const int a = find(static_cast<int>(s)), r = find(static_cast<int>(j));
-          if (a != r) parent_[std::max(a, r)] = std::min(a, r);
+      if (cell_rep_[c] < 0) cell_rep_[c] = static_cast<int>(s);
+      int rs = find(static_cast<int>(s));
+      for (std::uint32_t j = s + 1; j < e; ++j) {
+        if (!core_[j] || parent_[j] == rs || !close(s, j)) continue;
+        const int rj = find(static_cast<int>(j));
+        if (rj == rs) continue;
+        parent_[std::max(rs, rj)] = std::min(rs, rj);
+        rs = std::min(rs, rj);
+      }
+    }
+    if (cell_rep_[c] < 0) continue;
+    const int r = find(cell_rep_[c]);
+    bool uniform = true;
+    for (std::uint32_t s = b0; s < e && uniform; ++s)
+      if (core_[s] && find(static_cast<int>(s)) != r) uniform = false;
+    cell_uniform_[c] = uniform ? 1 : 0;
+  }
+  for (std::size_t c = 0; c < ncell; ++c) {
+    if (cell_rep_[c] < 0) continue;
+    const std::uint32_t b0 = cell_start_[c], e0 = cell_start_[c + 1];
+    for (std::uint32_t b = nb_start_[c] + 1; b < nb_start_[c + 1]; ++b) {  // skip own cell
+      const std::uint32_t cn = nb_cells_[b];
+      if (cn < c || cell_rep_[cn] < 0) continue;
+      const std::uint32_t b1 = cell_start_[cn], e1 = cell_start_[cn + 1];
+      if (cell_uniform_[c] && cell_uniform_[cn]) {
+        if (find(cell_rep_[c]) == find(cell_rep_[cn])) continue;
+        bool linked = false;
+        for (std::uint32_t s = b0; s < e0 && !linked; ++s) {
+          if (!core_[s]) continue;
+          for (std::uint32_t j = b1; j < e1; ++j)
+            if (core_[j] && close(s, j)) {
+              unite(static_cast<int>(s), static_cast<int>(j));
+              linked = true;
+              break;
+            }
         }
+        continue;
+      }
+      for (std::uint32_t s = b0; s < e0; ++s) {
+        if (!core_[s]) continue;
+        for (std::uint32_t j = b1; j < e1; ++j)
+          if (core_[j] && close(s, j)) unite(static_cast<int>(s), static_cast<int>(j));
       }
     }
   }

@@ -56,6 +56,8 @@ class Dbscan {
   std::vector<std::uint32_t> orig_;
   std::vector<std::uint8_t> core_;
   std::vector<int> parent_;
+  std::vector<int> cell_rep_;
+  std::vector<std::uint8_t> cell_uniform_;
   std::vector<int> root_label_;
 };
 
