@@ -21,6 +21,7 @@
 
 #include "dynavoid/camera/filters.hpp"
 #include "dynavoid/camera/frame_processor.hpp"
+#include "dynavoid/egomotion/egomotion.hpp"
 
 using namespace dynavoid;
 using namespace dynavoid::camera;
@@ -283,6 +284,38 @@ void BM_PclFiltersOnly(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PclFiltersOnly)->Unit(benchmark::kMicrosecond);
+
+// The ego-motion core on the camera chain's output (about 7k points per frame):
+// state lookup + eq. 8 + transform into E + overlap with the previous frame.
+void BM_EgomotionProcess(benchmark::State& state) {
+  FrameProcessor fp(CameraParams{});
+  std::vector<Cloud> clouds(kFrames);
+  for (int k = 0; k < kFrames; ++k) fp.process(frames()[k].view(), clouds[k]);
+  egomotion::Egomotion ego(egomotion::EgomotionParams{});
+  egomotion::WorldCloud out;
+  std::vector<double> us;
+  us.reserve(1 << 16);
+  double t = 0;
+  std::size_t i = 0, points = 0;
+  for (auto _ : state) {
+    t += 1.0 / 30;
+    VehicleState s;
+    s.stamp = t - 0.01;
+    s.p = Eigen::Vector3d(2 * t, 0, 1.2);
+    s.v = Eigen::Vector3d(2, 0, 0);
+    s.omega = Eigen::Vector3d(0, 0, 0.3);
+    ego.add_state(s);
+    Cloud& c = clouds[i++ % kFrames];
+    c.stamp = t;
+    const auto t0 = Clock::now();
+    ego.process(c, out);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    points += out.cloud.points.size();
+  }
+  state.counters["p99_us"] = p99(us);
+  state.counters["points_out"] = static_cast<double>(points) / static_cast<double>(i);
+}
+BENCHMARK(BM_EgomotionProcess)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
