@@ -144,6 +144,12 @@ TEST(BridgeParams, ShippedConfigFileIsValidAndMatchesDefaults) {
   auto r = ParamReader::from_file(DYNAVOID_SOURCE_DIR "/config/bridge.yaml");
   BridgeParams p;
   read(r, p);
+  // Keys the node (apps/dynavoid-bridge) reads on top of BridgeParams.
+  std::string topic;
+  double rate = 0;
+  r.get("vehicle_state_topic", topic);
+  r.get("trajectory_topic", topic);
+  r.get("update_rate_hz", rate);
   r.finish();
   EXPECT_FALSE(p.validate().has_value());
   const BridgeParams d;
