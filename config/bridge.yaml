@@ -23,3 +23,8 @@ target_system: 1              # VehicleCommand target_system (PX4 MAV_SYS_ID)
 target_component: 1           # VehicleCommand target_component
 source_system: 1              # VehicleCommand source_system
 source_component: 1           # VehicleCommand source_component
+
+# --- node-only keys (apps/dynavoid-bridge) ---
+vehicle_state_topic: dynavoid/vehicle_state   # converted odometry is published here (Qos kState)
+trajectory_topic: dynavoid/trajectory         # motion primitives are read from here (Qos kCommand)
+update_rate_hz: 0             # state-machine tick, Hz; 0 = 2 x max(setpoint_rate_hz, offboard_rate_hz)
