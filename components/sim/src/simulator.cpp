@@ -86,8 +86,8 @@ SetpointEnu Simulator::offboard_setpoint() const {
   s.yaw = std::isfinite(last_sp_->yaw) ? frames::yaw_ned_to_enu(last_sp_->yaw) : nan;
   s.yawspeed = std::isfinite(last_sp_->yawspeed) ? -static_cast<double>(last_sp_->yawspeed) : nan;
   // A setpoint with nothing finite in it controls nothing: hold instead.
-  if (!s.position.allFinite() && !s.velocity.array().isFinite().any() &&
-      !s.position.array().isFinite().any() && !s.acceleration.array().isFinite().any())
+  if (!s.position.array().isFinite().any() && !s.velocity.array().isFinite().any() &&
+      !s.acceleration.array().isFinite().any())
     return hold;
   return s;
 }
