@@ -15,3 +15,7 @@ outlier_min_neighbours: 14
 # Frames larger than this are rejected.
 max_width: 1280            # px
 max_height: 720            # px
+# --- node only (dynavoid-camera) ---
+topics:
+  rgbd: camera/rgbd                     # in: RgbdFrame, best effort (Qos kSensor)
+  cloud_camera: dynavoid/cloud_camera   # out: PointCloud, best effort (Qos kSensor)

@@ -10,3 +10,17 @@ compensation: true      # eq. 8 ego-motion compensation (false: nearest state's 
 mount:
   xyz: [0.1, 0.0, 0.0]  # m
   rpy_deg: [0.0, 0.0, 0.0]
+# --- node only (dynavoid-egomotion) ---
+# The depth camera the clouds come from (PointCloud carries no intrinsics); copied
+# into every WorldCloud. fx = (width/2)/tan(hfov/2), fy = (height/2)/tan(vfov/2),
+# cx = width/2, cy = height/2. dynavoid-run passes the scenario's camera with --set.
+camera:
+  width: 424            # px
+  height: 240           # px
+  hfov_deg: 85.2        # deg
+  vfov_deg: 58.0        # deg
+  max_range: 8.0        # m, = dynavoid-camera's max_distance
+topics:
+  vehicle_state: dynavoid/vehicle_state   # in: VehicleState (Qos kState)
+  cloud_camera: dynavoid/cloud_camera     # in: PointCloud (Qos kSensor)
+  cloud_world: dynavoid/cloud_world       # out: WorldCloud (Qos kSensor)
