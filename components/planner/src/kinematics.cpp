@@ -55,7 +55,8 @@ double lag_time_eq16(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
     n += positive_roots(j_max, 2 * a_n[i], -2 * dv[i], cand + n);
     n += positive_roots(j_max, -2 * a_n[i], 2 * dv[i], cand + n);
   }
-  std::sort(cand, cand + n);
+  for (int i = 1; i < n; ++i)  // insertion sort (n <= 12)
+    for (int k = i; k > 0 && cand[k] < cand[k - 1]; --k) std::swap(cand[k], cand[k - 1]);
   for (int k = 0; k < n; ++k) {
     const double t = cand[k];
     const double jinf = jerk_for(v_n, a_n, v_des, t).cwiseAbs().maxCoeff();
@@ -111,8 +112,19 @@ double smallest_feasible_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& 
     }
   }
   if (!ok) {
+    // Infeasible: the fastest jerk-limited primitive, smallest t with ||J||_2 <= j_max.
     if (feasible) *feasible = false;
-    return best_t;
+    (void)best_t;
+    auto vj = [&](double tt) { return jerk_for(v_n, a_n, v_des, tt).norm() / j_max - 1.0; };
+    double lo2 = t_lo, hi2 = t_lo;
+    while (vj(hi2) > 0 && hi2 < t_hi) lo2 = hi2, hi2 = std::min(hi2 * 1.15, t_hi);
+    if (vj(hi2) > 0) return t_hi;
+    for (int k = 0; k < 40 && hi2 > lo2; ++k) {
+      const double mid = 0.5 * (lo2 + hi2);
+      if (vj(mid) <= 0) hi2 = mid;
+      else lo2 = mid;
+    }
+    return hi2;
   }
   double lo = prev, hi = t;
   for (int k = 0; k < 40; ++k) {

@@ -45,6 +45,8 @@ Validation PlannerParams::validate() const {
           require_range("solver.xtol_rel", solver.xtol_rel, 1e-12, 0.5),
           require_positive("solver.t_v_min", solver.t_v_min),
           require_positive("solver.t_v_max", solver.t_v_max),
+          require_range("solver.speed_margin", solver.speed_margin, 0.0, 1.0),
+          require_non_negative("solver.settle_dv", solver.settle_dv),
       }))
     return v;
   if (solver.t_v_max <= solver.t_v_min)
@@ -93,6 +95,8 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   s.get("xtol_rel", p.solver.xtol_rel);
   s.get("t_v_min", p.solver.t_v_min);
   s.get("t_v_max", p.solver.t_v_max);
+  s.get("speed_margin", p.solver.speed_margin);
+  s.get("settle_dv", p.solver.settle_dv);
   s.finish();
 
   runtime::ParamReader f = r.child("frontend");

@@ -1,5 +1,6 @@
 #include "dynavoid/planner/primitive_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -21,6 +22,7 @@ PrimitiveSolver::PrimitiveSolver(const PlannerParams& params) : params_(params) 
   nlopt_set_min_objective(opt, &PrimitiveSolver::nlopt_objective, this);
   nlopt_add_inequality_constraint(opt, &PrimitiveSolver::nlopt_accel, this, 1e-9);
   nlopt_add_inequality_constraint(opt, &PrimitiveSolver::nlopt_jerk, this, 1e-9);
+  nlopt_add_inequality_constraint(opt, &PrimitiveSolver::nlopt_speed, this, 1e-9);
   nlopt_set_lower_bounds1(opt, params_.solver.t_v_min);
   nlopt_set_upper_bounds1(opt, params_.solver.t_v_max);
   nlopt_set_maxeval(opt, params_.solver.max_evaluations);
@@ -47,9 +49,41 @@ double PrimitiveSolver::objective(double t_v) const {
 
 double PrimitiveSolver::violation(double t_v) const {
   const Eigen::Vector3d J = jerk_for(prob_.v, prob_.a, prob_.v_des, t_v);
-  const double va = (prob_.a + J * t_v).norm() / params_.a_max - 1.0;
+  const double va = (prob_.a + J * t_v).norm() / prob_.a_end_max - 1.0;
   const double vj = J.norm() / params_.j_max - 1.0;
-  return std::max(va, vj);
+  return std::max(std::max(va, vj), speed_violation(t_v));
+}
+
+double PrimitiveSolver::speed_violation(double t_v) const {
+  const Eigen::Vector3d J = jerk_for(prob_.v, prob_.a, prob_.v_des, t_v);
+  double vmax2 = 0;
+  for (int k = 1; k <= 8; ++k) {
+    const double t = t_v * k / 9.0;
+    vmax2 = std::max(vmax2, (prob_.v + prob_.a * t + 0.5 * J * t * t).squaredNorm());
+  }
+  const Eigen::Vector3d a_end = prob_.a + J * t_v;
+  const Eigen::Vector3d v_settle = prob_.v_des + a_end * (a_end.norm() / (2 * params_.j_max));
+  vmax2 = std::max(vmax2, v_settle.squaredNorm());
+  return std::sqrt(vmax2) / prob_.v_lim - 1.0;
+}
+
+double PrimitiveSolver::nlopt_speed(unsigned, const double* x, double*, void* data) {
+  return static_cast<const PrimitiveSolver*>(data)->speed_violation(x[0]);
+}
+
+void PrimitiveSolver::set_problem(const PrimitiveStart& start, const Eigen::Vector3d& v_des,
+                                  const Eigen::Vector3d& w_p) {
+  prob_.p = start.p;
+  prob_.v = start.v;
+  prob_.a = start.a;
+  prob_.v_des = v_des;
+  prob_.w_p = w_p;
+  const double line = (w_p - start.p).norm();
+  prob_.inv_line = line > 1e-6 ? 1.0 / line : 0.0;
+  prob_.a_end_max = params_.a_end_max();
+  prob_.v_lim = std::max({params_.v_max * (1 + params_.solver.speed_margin), v_des.norm(),
+                          start.v.norm() + start.a.squaredNorm() / (2 * params_.j_max)}) *
+                (1 + 1e-9);
 }
 
 double PrimitiveSolver::nlopt_objective(unsigned, const double* x, double*, void* data) {
@@ -62,7 +96,7 @@ double PrimitiveSolver::nlopt_accel(unsigned, const double* x, double*, void* da
   const auto* self = static_cast<const PrimitiveSolver*>(data);
   const Problem& q = self->prob_;
   const Eigen::Vector3d J = jerk_for(q.v, q.a, q.v_des, x[0]);
-  return (q.a + J * x[0]).norm() / self->params_.a_max - 1.0;  // ||a_{n+1}|| <= a_max
+  return (q.a + J * x[0]).norm() / q.a_end_max - 1.0;  // ||a_{n+1}|| <= a_max
 }
 
 double PrimitiveSolver::nlopt_jerk(unsigned, const double* x, double*, void* data) {
@@ -91,19 +125,13 @@ PrimitiveSolution PrimitiveSolver::solve(const PrimitiveStart& start, const Eige
                                          const Eigen::Vector3d& w_p) {
   const auto t_begin = std::chrono::steady_clock::now();
   PrimitiveSolution s;
-  prob_.p = start.p;
-  prob_.v = start.v;
-  prob_.a = start.a;
-  prob_.v_des = v_des;
-  prob_.w_p = w_p;
-  const double line = (w_p - start.p).norm();
-  prob_.inv_line = line > 1e-6 ? 1.0 / line : 0.0;
+  set_problem(start, v_des, w_p);
   evals_ = 0;
 
   const double lo = params_.solver.t_v_min, hi = params_.solver.t_v_max;
   bool fb_feasible = true;
   const double t_fb =
-      smallest_feasible_t_v(start.v, start.a, v_des, params_.a_max, params_.j_max, lo, hi,
+      smallest_feasible_t_v(start.v, start.a, v_des, prob_.a_end_max, params_.j_max, lo, hi,
                             &fb_feasible);
   double t = t_fb;
   bool used_nlopt = false;
@@ -114,7 +142,7 @@ PrimitiveSolution PrimitiveSolver::solve(const PrimitiveStart& start, const Eige
     s.nlopt_result = static_cast<int>(rc);
     if (rc > 0 && std::isfinite(x) && violation(x) <= 1e-6) {
       used_nlopt = true;
-      t = objective(x) <= objective(t_fb) ? x : t_fb;
+      t = (violation(t_fb) <= 1e-6 && objective(t_fb) < objective(x)) ? t_fb : x;
     }
   }
   if (!used_nlopt) {
@@ -131,12 +159,7 @@ PrimitiveSolution PrimitiveSolver::solve_min_time(const PrimitiveStart& start,
                                                   const Eigen::Vector3d& v_des) {
   const auto t_begin = std::chrono::steady_clock::now();
   PrimitiveSolution s;
-  prob_.p = start.p;
-  prob_.v = start.v;
-  prob_.a = start.a;
-  prob_.v_des = v_des;
-  prob_.w_p = start.p;
-  prob_.inv_line = 0;
+  set_problem(start, v_des, start.p);
   const double t = smallest_feasible_t_v(start.v, start.a, v_des, params_.a_max, params_.j_max,
                                          params_.solver.t_v_min, params_.solver.t_v_max);
   fill(s, start, t);

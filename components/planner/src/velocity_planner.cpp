@@ -26,7 +26,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
                                      const Eigen::Vector3d& v_des) const {
   const double t16 = lag_time_eq16(v_n, a_n, v_des, params_.j_max);  // eq. 16
-  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_max);
+  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_end_max());
   double t = std::max(t16, std::isfinite(ta) ? ta : t16);
   return std::min(t, params_.solver.t_v_max);
 }
@@ -92,7 +92,19 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
         const ForbiddenPyramid& P = set == 0 ? base_[k] : shifted_[k];
         if (!P.violated(v_rel, h)) continue;
         const int np = P.proposals(v_rel, props);  // eq. 12-15
-        for (int i = 0; i < np; ++i) add_candidate(props[i].v_rel + vobs_[k], k, v_prime);
+        for (int i = 0; i < np; ++i) {
+          Eigen::Vector3d v = props[i].v_rel + vobs_[k];
+          if (P.kind() == ForbiddenPyramid::Kind::kInside && v.norm() > params_.v_max) {
+            // Escape: keep the exit component, shrink the rest to reach |v| = v_max.
+            const Eigen::Vector3d& n = P.exit_normal();
+            const double along = v.dot(n);
+            const Eigen::Vector3d tang = v - along * n;
+            const double room = params_.v_max * params_.v_max - along * along;
+            if (room > 0 && tang.norm() > 1e-9)
+              v = along * n + tang * std::min(1.0, std::sqrt(room) / tang.norm() * (1 - 1e-9));
+          }
+          add_candidate(v, k, v_prime);
+        }
       }
     }
   }

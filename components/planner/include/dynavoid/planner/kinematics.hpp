@@ -36,7 +36,8 @@ double min_t_for_accel(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
 /// (||a_{n+1}||_2 <= a_max, ||J||_2 <= j_max): the a_max bound in closed form, then the
 /// first t (geometric scan + bisection) where the jerk bound holds. This is the
 /// primitive solver's fallback and the planner's lag estimate. `feasible` is set false
-/// when no t in [t_lo, t_hi] meets the constraints (then the least-violating t is given).
+/// when no t in [t_lo, t_hi] meets the constraints; then the smallest t with
+/// ||J||_2 <= j_max is returned (ramp a_n down as fast as the jerk limit allows).
 double smallest_feasible_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
                              const Eigen::Vector3d& v_des, double a_max, double j_max,
                              double t_lo, double t_hi, bool* feasible = nullptr);

@@ -3,6 +3,8 @@
 // every YAML key (config/planner.yaml carries all of them with a comment each).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "dynavoid/runtime/config.hpp"
@@ -20,6 +22,8 @@ struct SolverParams {
   double xtol_rel = 1e-3;       ///< relative tolerance on t_v
   double t_v_min = 0.02;        ///< lower bound of t_v, s
   double t_v_max = 5.0;         ///< upper bound of t_v, s
+  double speed_margin = 0.05;   ///< speed along the primitive <= v_max (1 + margin)
+  double settle_dv = 0.0;       ///< m/s, overshoot bound of v_des (see a_end_max); 0: off
 };
 
 /// Waypoint front-end (heuristic angular search over static obstacles), YAML `frontend`.
@@ -66,6 +70,12 @@ struct PlannerParams {
   /// mode as enum (valid only after validate() passed).
   PlannerMode planner_mode() const {
     return mode == "static" ? PlannerMode::kStatic : PlannerMode::kDynamic;
+  }
+  /// Bound on the primitive's end acceleration |a_{n+1}|: min(a_max, sqrt(2 j_max
+  /// settle_dv)), i.e. ramping a_{n+1} to zero at j_max overshoots v_des by at most
+  /// settle_dv. settle_dv = 0 disables it (the paper: a_max only).
+  double a_end_max() const {
+    return solver.settle_dv > 0 ? std::min(a_max, std::sqrt(2 * j_max * solver.settle_dv)) : a_max;
   }
   /// r_safe = r_uav + epsilon (eq. 19).
   double r_safe() const { return r_uav + epsilon; }

@@ -7,7 +7,23 @@
 //         d_trj = ||(p_end - p̂_n) x (p_end - w_p)|| / ||w_p - p̂_n||  (distance of p_end
 //                 to the path line p̂_n -> w_p, the paper's formula)
 //
-// With the equality eliminated this is a 1-D problem in t_v with two inequality
+// Extension (not in the paper): the speed along the jerk phase is bounded,
+// max_t |v(t)| <= v_lim = max(v_max (1 + solver.speed_margin), |v_des|,
+// |v_n| + |a_n|^2 / (2 j_max)) (sampled at 8 points). Without it a long t_v with a_n
+// aligned to the motion overshoots v_max by far (v(t) is a parabola), which in closed
+// loop re-planned at 30 Hz made the vehicle fly at 4.8 m/s with v_max = 3.
+//
+// Extension 2: the velocity reached after ramping a_{n+1} to zero at
+// j_max, v_des + a_{n+1} |a_{n+1}| / (2 j_max), must also respect v_lim: the paper's
+// primitive may end at full a_max; re-planned at 30 Hz the vehicle then arrives at
+// v_des with a_max and overshoots it by a_max^2 / (2 j_max) (0.9 m/s here). Optionally
+// (solver.settle_dv > 0) |a_{n+1}| <= sqrt(2 j_max settle_dv) bounds that overshoot in
+// every direction (off by default: it slows every manoeuvre down).
+// When no t_v meets the constraints (e.g. |a_n| > a_max, or v_n = v_des with a large
+// a_n) the fallback is the smallest t_v with ||J|| <= j_max: ramp a_n down as fast as
+// the jerk limit allows.
+//
+// With the equality eliminated this is a 1-D problem in t_v with three inequality
 // constraints. It is solved with NLopt LN_COBYLA (derivative-free, handles inequality
 // constraints natively, ~10-40 evaluations in 1-D) inside bounds [t_v_min, t_v_max],
 // started from the closed-form smallest feasible t_v. The C API is used (no
@@ -55,7 +71,8 @@ class PrimitiveSolver {
                           const Eigen::Vector3d& w_p);
 
   /// The fastest feasible primitive to v_des (braking, hover): closed-form smallest
-  /// feasible t_v, no NLopt, not counted as a fallback.
+  /// feasible t_v under the paper's a_max / j_max only (no settle or speed bound: braking
+  /// is at full a_max), no NLopt, not counted as a fallback.
   PrimitiveSolution solve_min_time(const PrimitiveStart& start, const Eigen::Vector3d& v_des);
 
   /// Objective of eq. 20 at t_v (for tests and benchmarks).
@@ -67,14 +84,20 @@ class PrimitiveSolver {
   static double nlopt_objective(unsigned n, const double* x, double* grad, void* data);
   static double nlopt_accel(unsigned n, const double* x, double* grad, void* data);
   static double nlopt_jerk(unsigned n, const double* x, double* grad, void* data);
+  static double nlopt_speed(unsigned n, const double* x, double* grad, void* data);
 
  private:
   struct Problem {
     Eigen::Vector3d p, v, a, v_des, w_p;
     double inv_line = 0;  // 1 / |w_p - p̂_n| (0: no line)
+    double v_lim = 0;     // speed bound along the primitive (extension, see solve())
+    double a_end_max = 0; // bound on |a_{n+1}|, PlannerParams::a_end_max
   };
   double d_trj(double t_v) const;
   double violation(double t_v) const;
+  double speed_violation(double t_v) const;
+  void set_problem(const PrimitiveStart& start, const Eigen::Vector3d& v_des,
+                   const Eigen::Vector3d& w_p);
   void fill(PrimitiveSolution& s, const PrimitiveStart& start, double t_v) const;
 
   PlannerParams params_;

@@ -1,0 +1,42 @@
+# dynavoid planner core parameters (components/planner/README.md). Every key is optional;
+# unknown keys are an error. Units SI. Values from the paper's Table 2 where it has them.
+mode: dynamic               # "dynamic" (paper) | "static": every obstacle static (baseline)
+v_max: 3.0                  # m/s, speed limit and |v'_des| (paper's crossing test averages 2.24)
+a_max: 6.0                  # m/s^2, acceleration limit of eq. 20 (Table 2)
+j_max: 20.0                 # m/s^3, jerk limit of eq. 16/20 (quadrotor-class; a_max reached in 0.3 s)
+eta1: 10.0                  # eq. 20 weight of t_v (Table 2)
+eta2: 6.0                   # eq. 20 weight of d_trj (Table 2)
+K: 3.0                      # eq. 20 horizon factor of p_end (Table 2)
+epsilon: 0.05               # m, eq. 19 tolerance, r_safe = r_uav + epsilon (Table 2)
+r_uav: 0.25                 # m, vehicle radius
+t_ct: 0.01                  # s, controller delay of eq. 9 (Table 2)
+t_pl_fixed_s: -1.0          # s, t_pl of eq. 9; < 0: the planner's measured previous step time
+max_lag_iterations: 5       # Algorithm 2 lines 13-16, lag compensation iterations
+collision_horizon_s: 3.0    # s, a pyramid counts only if the relative ray reaches the box within this
+obstacle_range_m: 8.0       # m, obstacles whose box is farther than this are ignored
+obstacles_timeout_s: 0.5    # s, now - obstacles stamp beyond this: stale, brake to hover
+state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, brake to hover
+goal_tolerance: 0.3         # m, goal reached (hover) within this distance
+approach_decel: 2.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
+escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside
+z_min: 0.3                  # m, proposals aiming below this altitude within the horizon are rejected
+second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
+yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
+solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
+  max_evaluations: 60       # objective evaluations per solve
+  max_time_s: 0.0005        # s, wall-time limit per solve
+  xtol_rel: 0.001           # relative tolerance on t_v
+  t_v_min: 0.02             # s, lower bound of t_v
+  t_v_max: 5.0              # s, upper bound of t_v
+  speed_margin: 0.05        # speed along the jerk phase <= v_max (1 + margin) (extension)
+  settle_dv: 0.0            # m/s, |a_end| <= sqrt(2 j_max settle_dv): overshoot bound of v_des (extension); 0: off
+frontend:                   # waypoint front-end: angular search over static obstacles
+  enabled: true             # false: w_p is always the mission goal
+  lookahead_m: 6.0          # m, tested segment length / distance of w_p
+  yaw_step_deg: 10.0        # deg, yaw search step
+  max_yaw_deg: 90.0         # deg, largest yaw deviation from the goal direction
+  pitch_step_deg: 15.0      # deg, pitch search step
+  max_pitch_deg: 30.0       # deg, largest pitch deviation (0: horizontal only)
+  margin_m: 0.2             # m, extra inflation of static boxes on top of r_safe
+  w_goal: 1.0               # cost weight of the angle to the goal direction
+  w_prev: 0.5               # cost weight of the angle to the previous direction

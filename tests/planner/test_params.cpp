@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include "dynavoid/planner/params.hpp"
+
+using namespace dynavoid;
+using namespace dynavoid::planner;
+
+TEST(PlannerParams, DefaultsAreValidAndMatchTable2) {
+  // GIVEN the defaults
+  const PlannerParams p;
+  // THEN they validate and carry the paper's Table 2 values
+  EXPECT_FALSE(p.validate().has_value());
+  EXPECT_DOUBLE_EQ(p.a_max, 6.0);
+  EXPECT_DOUBLE_EQ(p.eta1, 10.0);
+  EXPECT_DOUBLE_EQ(p.eta2, 6.0);
+  EXPECT_DOUBLE_EQ(p.K, 3.0);
+  EXPECT_DOUBLE_EQ(p.epsilon, 0.05);
+  EXPECT_DOUBLE_EQ(p.t_ct, 0.01);
+  EXPECT_DOUBLE_EQ(p.r_safe(), 0.30);
+}
+
+TEST(PlannerParams, InvalidValuesNameTheKey) {
+  struct Case {
+    void (*mutate)(PlannerParams&);
+    const char* key;
+  };
+  const Case cases[] = {
+      {[](PlannerParams& p) { p.v_max = 0; }, "v_max"},
+      {[](PlannerParams& p) { p.a_max = -1; }, "a_max"},
+      {[](PlannerParams& p) { p.j_max = 0; }, "j_max"},
+      {[](PlannerParams& p) { p.mode = "fast"; }, "mode"},
+      {[](PlannerParams& p) { p.epsilon = 0; }, "epsilon"},
+      {[](PlannerParams& p) { p.K = 0.5; }, "K"},
+      {[](PlannerParams& p) { p.max_lag_iterations = -1; }, "max_lag_iterations"},
+      {[](PlannerParams& p) { p.eta1 = 0, p.eta2 = 0; }, "eta1"},
+      {[](PlannerParams& p) { p.escape_speed = 5; }, "escape_speed"},
+      {[](PlannerParams& p) { p.state_timeout_s = 0; }, "state_timeout_s"},
+      {[](PlannerParams& p) { p.solver.max_evaluations = 0; }, "solver.max_evaluations"},
+      {[](PlannerParams& p) { p.solver.t_v_max = 0.01; }, "solver.t_v_max"},
+      {[](PlannerParams& p) { p.frontend.yaw_step_deg = 0; }, "frontend.yaw_step_deg"},
+      {[](PlannerParams& p) { p.obstacle_range_m = std::nan(""); }, "obstacle_range_m"},
+  };
+  for (const Case& c : cases) {
+    PlannerParams p;
+    c.mutate(p);
+    const auto v = p.validate();
+    ASSERT_TRUE(v.has_value()) << c.key;
+    EXPECT_EQ(v->key, c.key);
+  }
+}
+
+TEST(PlannerParams, ReadsEveryKeyFromYaml) {
+  auto r = runtime::ParamReader::from_string(
+      "mode: static\nv_max: 2.5\nj_max: 30\nsolver: {max_evaluations: 10}\n"
+      "frontend: {enabled: false, lookahead_m: 4}\n",
+      "test.yaml");
+  PlannerParams p;
+  read(r, p);
+  r.finish();
+  EXPECT_EQ(p.planner_mode(), PlannerMode::kStatic);
+  EXPECT_DOUBLE_EQ(p.v_max, 2.5);
+  EXPECT_DOUBLE_EQ(p.j_max, 30);
+  EXPECT_EQ(p.solver.max_evaluations, 10);
+  EXPECT_FALSE(p.frontend.enabled);
+  EXPECT_DOUBLE_EQ(p.frontend.lookahead_m, 4);
+  EXPECT_DOUBLE_EQ(p.a_max, 6.0);  // untouched default
+}
+
+TEST(PlannerParams, WrongTypeIsAConfigErrorNamingTheKey) {
+  auto r = runtime::ParamReader::from_string("v_max: fast\n", "test.yaml");
+  PlannerParams p;
+  try {
+    read(r, p);
+    FAIL() << "expected ConfigError";
+  } catch (const runtime::ConfigError& e) {
+    EXPECT_EQ(e.key(), "v_max");
+    EXPECT_EQ(e.file(), "test.yaml");
+  }
+}
+
+TEST(PlannerParams, UnknownKeysAreRejected) {
+  {
+    auto r = runtime::ParamReader::from_string("v_maxx: 3\n", "test.yaml");
+    PlannerParams p;
+    read(r, p);
+    EXPECT_THROW(r.finish(), runtime::ConfigError);
+  }
+  {
+    auto r = runtime::ParamReader::from_string("solver: {max_evals: 3}\n", "test.yaml");
+    PlannerParams p;
+    try {
+      read(r, p);
+      FAIL() << "expected ConfigError";
+    } catch (const runtime::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("solver.max_evals"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
+  auto r = runtime::ParamReader::from_file(DYNAVOID_PLANNER_YAML);
+  PlannerParams p;
+  read(r, p);
+  r.finish();
+  EXPECT_FALSE(p.validate().has_value());
+  const PlannerParams d;
+  EXPECT_DOUBLE_EQ(p.v_max, d.v_max);
+  EXPECT_DOUBLE_EQ(p.j_max, d.j_max);
+  EXPECT_DOUBLE_EQ(p.collision_horizon_s, d.collision_horizon_s);
+  EXPECT_EQ(p.mode, d.mode);
+}

@@ -1,0 +1,167 @@
+// Planner step behaviours: latency terms, stale inputs, goal, modes, bad data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dynavoid/planner/planner.hpp"
+
+using namespace dynavoid;
+using namespace dynavoid::planner;
+using Eigen::Vector3d;
+
+namespace {
+VehicleState state_at(const Vector3d& p, const Vector3d& v, double stamp) {
+  VehicleState s;
+  s.p = p;
+  s.v = v;
+  s.stamp = stamp;
+  return s;
+}
+Obstacle obstacle(const Vector3d& c, const Vector3d& half, const Vector3d& v) {
+  Obstacle o;
+  o.cls = v.norm() > 0 ? ObstacleClass::kDynamic : ObstacleClass::kStatic;
+  o.position = c;
+  o.velocity = v;
+  o.aabb_min = c - half;
+  o.aabb_max = c + half;
+  return o;
+}
+PlannerParams fixed_params() {
+  PlannerParams p;
+  p.t_pl_fixed_s = 0.0;
+  return p;
+}
+}  // namespace
+
+TEST(PlannerStep, LatencyTermsAndCompensatedStart) {
+  // GIVEN a state stamped 0.05 s before now and obstacles 0.1 s older than the state
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 9.85;
+  const auto r = planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs,
+                              Vector3d(20, 0, 1.2), 10.0, 0.004);
+  EXPECT_NEAR(r.t_pm, 0.05, 1e-12);
+  EXPECT_NEAR(r.t_dp, 0.10, 1e-12);
+  EXPECT_NEAR(r.t_pl, 0.004, 1e-12);
+  EXPECT_NEAR(r.t_ct, 0.01, 1e-12);
+  // eq. 9: p̂ = p + (t_pl + t_ct + t_pm) v = 2 * 0.064
+  EXPECT_NEAR(r.p_hat.x(), 0.128, 1e-12);
+  EXPECT_NEAR(r.primitive.p0.x(), 0.128, 1e-12);
+  EXPECT_NEAR(r.primitive.t0, 9.95 + 0.064, 1e-12);
+  EXPECT_EQ(r.status, PlanStatus::kFree);
+  EXPECT_TRUE(r.safe);
+}
+
+TEST(PlannerStep, ObstaclePredictionUsesAllLatencyTerms) {
+  // GIVEN a dynamic obstacle with v = (0,1,0): eq. 10 shifts it by
+  // (t_pl + t_ct + t_pm + t_dp) v = (0 + 0.01 + 0.05 + 0.1) = 0.16 m
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 9.85;
+  obs.obstacles.push_back(obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0)));
+  planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2),
+               10.0, 0.0);
+  ASSERT_EQ(planner.prepared_obstacles().size(), 1u);
+  EXPECT_NEAR(planner.prepared_obstacles()[0].box_min.y(), 3 - 0.25 + 0.16, 1e-12);
+}
+
+TEST(PlannerStep, StaleObstaclesBrakeToHover) {
+  // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 8.0;
+  const auto r = planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0), obs,
+                              Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_EQ(r.status, PlanStatus::kStale);
+  EXPECT_FALSE(r.safe);
+  EXPECT_NEAR(r.v_des.norm(), 0, 1e-12);
+  // THEN the primitive ends at rest, braking at <= a_max: t_v >= 3 / (a_max / 2) = 1 s
+  const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.t_v);
+  EXPECT_NEAR(end.v.norm(), 0, 1e-9);
+  EXPECT_NEAR(r.primitive.t_v, 1.0, 1e-3);
+  EXPECT_EQ(planner.counters().stale, 1u);
+}
+
+TEST(PlannerStep, StaleStateBrakes) {
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  const auto r = planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(1, 0, 0), 9.0), obs,
+                              Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_EQ(r.status, PlanStatus::kStale);
+}
+
+TEST(PlannerStep, GoalReachedHovers) {
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  const auto r = planner.step(state_at(Vector3d(19.8, 0.1, 1.2), Vector3d(0.2, 0, 0), 10.0), obs,
+                              Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_EQ(r.status, PlanStatus::kGoalReached);
+  EXPECT_TRUE(r.safe);
+  EXPECT_NEAR(r.v_des.norm(), 0, 1e-12);
+  const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.t_v);
+  EXPECT_NEAR(end.v.norm(), 0, 1e-9);
+}
+
+TEST(PlannerStep, StaticModeDiffersFromDynamicOnACrosser) {
+  // GIVEN a crosser at (6,-4) moving +y at 2 m/s: it meets the vehicle (3 m/s along x)
+  // at (6, 0) after 2 s. Treated as static it is off the path.
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  obs.obstacles.push_back(obstacle(Vector3d(6, -4, 0.9), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 2, 0)));
+  const auto st = state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0);
+  PlannerParams pd = fixed_params();
+  PlannerParams ps = fixed_params();
+  ps.mode = "static";
+  Planner dyn(pd), stat(ps);
+  const auto rd = dyn.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
+  const auto rs = stat.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_EQ(rs.status, PlanStatus::kFree);
+  EXPECT_NE(rd.status, PlanStatus::kFree);
+  EXPECT_GT((rd.v_des - rs.v_des).norm(), 0.1);
+}
+
+TEST(PlannerStep, BadObstaclesAreCountedAndSkipped) {
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  Obstacle bad = obstacle(Vector3d(5, 0, 1.2), Vector3d(0.5, 0.5, 0.5), Vector3d::Zero());
+  bad.aabb_min.x() = NAN;
+  obs.obstacles.push_back(bad);
+  obs.obstacles.push_back(obstacle(Vector3d(50, 0, 1.2), Vector3d(0.5, 0.5, 0.5), Vector3d::Zero()));
+  const auto r = planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0), obs,
+                              Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_EQ(r.obstacles_invalid, 1);
+  EXPECT_EQ(r.obstacles_out_of_range, 1);
+  EXPECT_EQ(r.obstacles_considered, 0);
+  EXPECT_EQ(r.status, PlanStatus::kFree);
+}
+
+TEST(PlannerStep, NonFiniteStateIsRejectedWithoutCrash) {
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  auto st = state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0);
+  planner.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
+  st.v.x() = NAN;
+  const auto r = planner.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidInput);
+  EXPECT_FALSE(r.safe);
+  EXPECT_TRUE(r.primitive.p0.allFinite());
+  EXPECT_NEAR(r.primitive.p0.z(), 1.2, 1e-12);
+}
+
+TEST(PlannerStep, FrontEndRoutesAroundAStaticWall) {
+  // GIVEN a wide static wall across the path 4 m ahead
+  Planner planner(fixed_params());
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  obs.obstacles.push_back(obstacle(Vector3d(4, 0.5, 1.5), Vector3d(0.2, 2.0, 1.5), Vector3d::Zero()));
+  const auto r = planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(0, 0, 0), 10.0), obs,
+                              Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_FALSE(r.waypoint_direct);
+  // THEN w_p is off the straight line, on the shorter (-y) side
+  EXPECT_LT(r.waypoint.y(), -1.0);
+  EXPECT_TRUE(r.safe);
+}

@@ -1,0 +1,98 @@
+// Motion primitive, eq. 20.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dynavoid/common/types.hpp"
+#include "dynavoid/planner/kinematics.hpp"
+#include "dynavoid/planner/primitive_solver.hpp"
+
+using namespace dynavoid;
+using namespace dynavoid::planner;
+using Eigen::Vector3d;
+
+namespace {
+// The paper's eq. 20 without this project's extensions (settle bound, speed bound).
+PlannerParams paper_params() {
+  PlannerParams p;
+  p.solver.settle_dv = 0;
+  p.solver.speed_margin = 1.0;
+  return p;
+}
+void expect_within_limits(const MotionPrimitive& m, const PlannerParams& p) {
+  EXPECT_LE(m.jerk.norm(), p.j_max * (1 + 1e-6));
+  for (double t = 0; t <= m.t_v; t += m.t_v / 50) {
+    const KinematicState s = sample(m, m.t0 + t);
+    EXPECT_LE(s.a.norm(), p.a_max * (1 + 1e-6)) << "t=" << t;
+  }
+  const KinematicState end = sample(m, m.t0 + m.t_v);
+  EXPECT_NEAR((end.v - m.v_des).norm(), 0, 1e-9);
+}
+}  // namespace
+
+TEST(PlannerPrimitive, FromRestOnTheLineIsTimeOptimal) {
+  // GIVEN rest, v_des = (3,0,0), waypoint on the x axis: p_end stays on the path line,
+  // d_trj = 0, so the objective is eta1 t_v and the optimum is the smallest feasible
+  // t_v = max(|dv|/(a_max/2), sqrt(2|dv|/j_max)) = max(1.0, 0.548) = 1.0 s, J = 6.
+  const PlannerParams params = paper_params();
+  PrimitiveSolver solver(params);
+  PrimitiveStart s;
+  s.p = Vector3d(0, 0, 1.2);
+  const auto sol = solver.solve(s, Vector3d(3, 0, 0), Vector3d(20, 0, 1.2));
+  EXPECT_FALSE(sol.fallback);
+  EXPECT_TRUE(sol.feasible);
+  EXPECT_NEAR(sol.primitive.t_v, 1.0, 2e-3);
+  EXPECT_NEAR(sol.primitive.jerk.x(), 6.0, 0.02);
+  EXPECT_NEAR(sol.d_trj, 0.0, 1e-9);
+  expect_within_limits(sol.primitive, params);
+}
+
+TEST(PlannerPrimitive, ReachesVdesWithinLimitsFromAManoeuvre) {
+  // GIVEN a vehicle at 3 m/s along x accelerating sideways, asked to turn to +y
+  const PlannerParams params = paper_params();
+  PrimitiveSolver solver(params);
+  PrimitiveStart s;
+  s.t0 = 10;
+  s.p = Vector3d(0, 0, 1.2);
+  s.v = Vector3d(3, 0, 0);
+  s.a = Vector3d(0, -2, 0);
+  const auto sol = solver.solve(s, Vector3d(1, 2.5, 0), Vector3d(5, 5, 1.2));
+  EXPECT_TRUE(sol.feasible);
+  EXPECT_GT(sol.evaluations, 0);
+  expect_within_limits(sol.primitive, params);
+  EXPECT_DOUBLE_EQ(sol.primitive.t0, 10);
+  // AND the solution is no worse than the closed-form smallest feasible t_v
+  const double t_fb = smallest_feasible_t_v(s.v, s.a, Vector3d(1, 2.5, 0), params.a_max,
+                                            params.j_max, params.solver.t_v_min,
+                                            params.solver.t_v_max);
+  EXPECT_LE(sol.cost, solver.objective(t_fb) + 1e-9);
+}
+
+TEST(PlannerPrimitive, Eq20ObjectiveByHand) {
+  // GIVEN rest at the origin, v_des = (0,1,0), waypoint (10,0,0) (path line = x axis),
+  // eta1 = 10, eta2 = 6, K = 3. J = 2 (0,1,0)/t^2, p_end = J (3t)^3/6 = (0, 9t, 0):
+  // d_trj = 9t, objective = 10t + 54t.
+  const PlannerParams params = paper_params();
+  PrimitiveSolver solver(params);
+  PrimitiveStart s;
+  const auto sol = solver.solve(s, Vector3d(0, 1, 0), Vector3d(10, 0, 0));
+  const double t = sol.primitive.t_v;
+  EXPECT_NEAR(sol.d_trj, 9 * t, 1e-9);
+  EXPECT_NEAR(sol.cost, 64 * t, 1e-9);
+  // The objective increases with t, so t_v is the smallest feasible: max(1/3, sqrt(0.1))
+  EXPECT_NEAR(t, 1.0 / 3.0, 2e-3);
+}
+
+TEST(PlannerPrimitive, FallbackWhenConstraintsCannotHold) {
+  // GIVEN |a_n| > a_max (no t_v satisfies eq. 20): the closed-form fallback is used
+  PlannerParams params;
+  PrimitiveSolver solver(params);
+  PrimitiveStart s;
+  s.a = Vector3d(9, 0, 0);
+  const auto sol = solver.solve(s, Vector3d(0, 0, 0), Vector3d(10, 0, 0));
+  EXPECT_TRUE(sol.fallback);
+  EXPECT_FALSE(sol.feasible);
+  EXPECT_EQ(solver.fallbacks(), 1u);
+  EXPECT_TRUE(std::isfinite(sol.primitive.t_v));
+  EXPECT_GT(sol.primitive.t_v, 0);
+}

@@ -1,0 +1,174 @@
+// Velocity planning, Algorithm 2 (hand-computed scenes).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "dynavoid/planner/velocity_planner.hpp"
+
+using namespace dynavoid::planner;
+using Eigen::Vector3d;
+
+namespace {
+PlannerObstacle box(const Vector3d& c, const Vector3d& half, const Vector3d& v = Vector3d::Zero()) {
+  PlannerObstacle o;
+  o.box_min = c - half;
+  o.box_max = c + half;
+  o.velocity = v;
+  o.dynamic = v.norm() > 0;
+  return o;
+}
+VelocityPlanInput input(const std::vector<PlannerObstacle>& obs, const Vector3d& p = Vector3d(0, 0, 1.5)) {
+  VelocityPlanInput in;
+  in.p_hat = p;
+  in.v_n = Vector3d(3, 0, 0);
+  in.waypoint = p + Vector3d(20, 0, 0);
+  in.speed = 3.0;
+  in.obstacles = obs;
+  return in;
+}
+// Distance from point q to box [lo, hi].
+double box_dist(const Vector3d& q, const Vector3d& lo, const Vector3d& hi) {
+  return (q.cwiseMax(lo).cwiseMin(hi) - q).norm();
+}
+}  // namespace
+
+TEST(PlannerVelocity, FreePathKeepsDesiredVelocity) {
+  PlannerParams params;
+  VelocityPlanner vp(params);
+  std::vector<PlannerObstacle> obs{box(Vector3d(5, 3, 1.5), Vector3d(0.5, 0.5, 0.5))};
+  const auto r = vp.plan(input(obs));
+  EXPECT_EQ(r.status, VelocityStatus::kFree);
+  EXPECT_NEAR((r.v_des - Vector3d(3, 0, 0)).norm(), 0, 1e-12);
+}
+
+TEST(PlannerVelocity, SingleStaticBoxChoosesMinimalCostSide) {
+  // GIVEN the box of PlannerPyramid.FourProposals at (5,0,1.5) and no lag iteration
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  VelocityPlanner vp(params);
+  std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1))};
+  const auto r = vp.plan(input(obs));
+  // THEN the choice is a y-side proposal, (108/37, +-18/37, 0), cost 3/sqrt(37)
+  EXPECT_EQ(r.status, VelocityStatus::kAvoiding);
+  EXPECT_TRUE(r.safe);
+  EXPECT_NEAR(r.v_des.x(), 108.0 / 37.0, 1e-5);
+  EXPECT_NEAR(std::abs(r.v_des.y()), 18.0 / 37.0, 1e-5);
+  EXPECT_NEAR(r.v_des.z(), 0, 1e-9);
+  EXPECT_NEAR(r.cost, 3.0 / std::sqrt(37.0), 1e-5);
+}
+
+TEST(PlannerVelocity, HeadOnDynamicObstacleIsCleared) {
+  // GIVEN an obstacle 6 m ahead coming at 2 m/s, vehicle cruising at 3 m/s
+  PlannerParams params;
+  VelocityPlanner vp(params);
+  const Vector3d c(6, 0, 0.9), half(0.25, 0.25, 0.9), v_obs(-2, 0, 0);
+  std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  auto in = input(obs, Vector3d(0, 0, 1.2));
+  const auto r = vp.plan(in);
+  ASSERT_TRUE(r.safe);
+  EXPECT_NE(r.status, VelocityStatus::kFree);
+  EXPECT_LE(r.v_des.norm(), params.v_max + 1e-9);
+  // WHEN the relative motion is simulated forward at the planned velocity
+  double min_d = 1e9;
+  for (double t = 0; t < 10; t += 0.001) {
+    const Vector3d q = in.p_hat + (r.v_des - v_obs) * t;
+    min_d = std::min(min_d, box_dist(q, c - half, c + half));
+  }
+  // THEN it never comes closer than r_uav
+  EXPECT_GT(min_d, params.r_uav);
+}
+
+TEST(PlannerVelocity, ReachabilityRejectsProposalsAboveVmax) {
+  // GIVEN the box of SingleStaticBox coming head-on at 4 m/s: v_rel = (7,0,0). Every
+  // proposal is v_des = v'_des + |s| n (n the plane's unit normal, s = n.v_rel), so
+  // |v_des|^2 = 9 + (n.v'_des)^2 (c^2 - 1) with c = 4/3: y sides 9 + 7/37 > 9,
+  // z sides 9 + 0.7 > 9. With v_max = 3 none is reachable.
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  params.second_level_proposals = false;
+  const Vector3d c(5, 0, 1.5), half(0.5, 0.4, 1.1), v_obs(-4, 0, 0);
+  std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  {
+    VelocityPlanner vp(params);
+    const auto r = vp.plan(input(obs));
+    EXPECT_EQ(r.status, VelocityStatus::kNoSafeVelocity);
+    EXPECT_FALSE(r.safe);
+  }
+  // WHEN v_max = 3.05 (speed of v'_des still 3): the y sides, |v| = sqrt(9 + 7/37) = 3.0313,
+  // are reachable, the z sides, |v| = sqrt(9.7) = 3.1145, are not.
+  params.v_max = 3.05;
+  VelocityPlanner vp(params);
+  const auto r = vp.plan(input(obs));
+  ASSERT_TRUE(r.safe);
+  // v_des = (3,0,0) + 7/37 (-1, +-6, 0)
+  EXPECT_NEAR(r.v_des.x(), 3 - 7.0 / 37.0, 1e-5);
+  EXPECT_NEAR(std::abs(r.v_des.y()), 42.0 / 37.0, 1e-5);
+  EXPECT_NEAR(r.v_des.norm(), std::sqrt(9 + 7.0 / 37.0), 1e-5);
+}
+
+TEST(PlannerVelocity, DenseCaseDropsTheFarthestObstacle) {
+  // GIVEN obstacle A ahead (the box of SingleStaticBox) and four small boxes farther
+  // away, each centred on the ray of one of A's proposals (slopes y = +-x/6,
+  // z - 1.5 = +-x/3), at increasing distances 8, 8.5, 9, 9.5 m (the z+ one farthest)
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  params.second_level_proposals = false;
+  params.collision_horizon_s = 20;
+  params.z_min = -100;
+  const Vector3d small(0.2, 0.2, 0.2);
+  std::vector<PlannerObstacle> obs{
+      box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1)),
+      box(Vector3d(9.5, 0, 1.5 + 9.5 / 3), small),   // z+ ray, farthest
+      box(Vector3d(8.0, 8.0 / 6, 1.5), small),       // y+ ray
+      box(Vector3d(8.5, -8.5 / 6, 1.5), small),      // y- ray
+      box(Vector3d(9.0, 0, 1.5 - 9.0 / 3), small),   // z- ray
+  };
+  VelocityPlanner vp(params);
+  const auto r = vp.plan(input(obs));
+  // THEN every proposal is blocked until the farthest box is dropped; the z+ proposal
+  // (2.7, 0, 0.9) is chosen with one obstacle dropped
+  EXPECT_EQ(r.status, VelocityStatus::kDroppedObstacles);
+  EXPECT_EQ(r.dropped, 1);
+  EXPECT_EQ(r.chosen_obstacle, 0);
+  EXPECT_NEAR((r.v_des - Vector3d(2.7, 0, 0.9)).norm(), 0, 1e-4);
+}
+
+TEST(PlannerVelocity, LagIterationAccountsForTheTransition) {
+  // GIVEN a vehicle at rest and a crosser that v'_des only misses when ignoring the
+  // time the vehicle needs to reach v_des
+  PlannerParams params;
+  VelocityPlanner vp(params);
+  const Vector3d c(6, -4, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 2, 0);
+  std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  VelocityPlanInput in = input(obs, Vector3d(0, 0, 1.2));
+  in.v_n = Vector3d(3, 0, 0);
+  const auto r = vp.plan(in);
+  ASSERT_TRUE(r.safe);
+  EXPECT_GE(r.lag_iterations, 1);
+  EXPECT_GT(r.t_v_estimate, 0);
+  // THEN the relative motion including the transition (eq. 17 / 18 model) keeps clear:
+  // vehicle reaches v_des after t_v along the jerk primitive, then flies straight.
+  double min_d = 1e9;
+  const double tv = r.t_v_estimate;
+  const Vector3d J = 2.0 * (r.v_des - in.v_n) / (tv * tv);
+  for (double t = 0; t < 6; t += 0.001) {
+    const double tj = std::min(t, tv);
+    Vector3d p = in.p_hat + in.v_n * tj + J * tj * tj * tj / 6.0;
+    if (t > tv) p += r.v_des * (t - tv);
+    const Vector3d oc = c + v_obs * t;
+    min_d = std::min(min_d, box_dist(p, oc - half, oc + half));
+  }
+  EXPECT_GT(min_d, params.r_uav);
+}
+
+TEST(PlannerVelocity, InsideInflatedBoxPushesOut) {
+  // GIVEN the vehicle 0.1 m from the +y face of a static box (inside its inflation)
+  PlannerParams params;
+  VelocityPlanner vp(params);
+  std::vector<PlannerObstacle> obs{box(Vector3d(3, 0, 1.5), Vector3d(0.5, 0.5, 1.0))};
+  const auto r = vp.plan(input(obs, Vector3d(3, 0.6, 1.5)));
+  // THEN it escapes along +y at >= escape_speed
+  EXPECT_EQ(r.status, VelocityStatus::kEscaping);
+  EXPECT_GE(r.v_des.y(), params.escape_speed - 1e-6);
+}
