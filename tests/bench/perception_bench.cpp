@@ -58,13 +58,13 @@ std::vector<PointRGB> hover_scene(int k, std::mt19937& rng, int extra_static = 0
   face(pts, rng, 7.0, -1.5, 1.2, 0.8, 0.8, 0.05, 0.0, 150, 150, 150);
   face(pts, rng, 5.0, 2.5, 0.5, 0.5, 0.5, 0.05, 0.0, 180, 60, 60);
   face(pts, rng, 6.0, -3.5, 0.5, 0.4, 0.5, 0.05, 0.0, 60, 180, 60);
-  face(pts, rng, 4.0, 1.0, 1.2, 0.15, 1.2, 0.05, 2.0, 90, 90, 200);
+  face(pts, rng, 4.0, 3.0, 1.2, 0.15, 1.2, 0.05, 2.0, 90, 90, 200);
   for (int i = 0; i < extra_static; ++i)
     face(pts, rng, 3.0 + 0.8 * i, -2.0 + 1.1 * i, 1.0, 0.45, 0.45, 0.05, 0.0, 100, 100, 100);
   // moving: three human-sized ellipsoid fronts (0.5 x 1.8 m) crossing at 1-1.5 m/s
-  face(pts, rng, 3.5, 1.0 * std::sin(phase) * 1.5, 0.9, 0.25, 0.9, 0.05, 1.5, 200, 150, 40);
-  face(pts, rng, 5.5 + 0.5 * std::sin(phase), -0.5, 0.9, 0.25, 0.9, 0.05, 1.5, 40, 150, 200);
-  face(pts, rng, 6.5, 2.0 * std::cos(phase), 0.9, 0.25, 0.9, 0.05, 1.5, 150, 40, 200);
+  face(pts, rng, 3.0, 1.5 * std::sin(phase), 0.9, 0.25, 0.9, 0.05, 0.3, 200, 150, 40);
+  face(pts, rng, 5.0 + 0.5 * std::sin(phase), -0.5, 0.9, 0.25, 0.9, 0.05, 0.3, 40, 150, 200);
+  face(pts, rng, 6.3, 0.8 + 1.2 * std::cos(phase), 0.9, 0.25, 0.9, 0.05, 0.3, 150, 40, 200);
   return pts;
 }
 

@@ -115,11 +115,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     bool to_map = false;
     if (tr.has_velocity_obs) {
       const bool moving = tr.velocity_obs.norm() > v_dy;
-      if (moving || tr.cls == ObstacleClass::kDynamic) {
-        Vec6 z;
-        z << c.mean, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
-        tr.kf.update(z, r_);           // eq. 4-6
-      }
+      Vec6 z;
+      z << c.mean, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
+      tr.kf.update(z, r_);           // eq. 4-6
       const bool dynamic_obs = moving && tr.kf.velocity().norm() > v_dy;
       if (dynamic_obs) {
         ++tr.dynamic_count;

@@ -73,8 +73,10 @@ class Tracker {
   /// Velocity observation \hat{v}^m_2 = (track point now - track point ~d_t ago) /
   /// elapsed (sample closest to d_t with age in [0.75 d_t, 2 d_t]). Classification per
   /// observation: static when |\hat{v}| <= v_dy; dynamic when |\hat{v}| > v_dy and the
-  /// filtered speed |v| > v_dy. The filter is updated (eq. 4-6) when |\hat{v}| > v_dy or
-  /// the track is dynamic, else it keeps its prediction (eq. 6, second branch).
+  /// filtered speed |v| > v_dy. The filter is updated (eq. 4-6) with every velocity
+  /// observation (updating only on |\hat{v}| > v_dy would feed it only the noise
+  /// outliers of static obstacles); without one it keeps its prediction (eq. 6,
+  /// second branch).
   /// Hysteresis: a track becomes dynamic after dynamic_confirm consecutive dynamic
   /// classifications and then stays dynamic while tracked; a non-dynamic track with
   /// s_c consecutive static classifications is dropped and its cluster is listed in
