@@ -440,7 +440,8 @@ int main(int argc, char** argv) {
                              ? exe_dir.parent_path() / "share/dynavoid/plot_report.py"
                              : plot;
   if (fs::exists(plot_script)) {
-    const std::string cmd = "python3 '" + plot_script.string() + "' '" + out_dir + "' > '" +
+    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = py + " '" + plot_script.string() + "' '" + out_dir + "' > '" +
                             out_dir + "/logs/plot.log' 2>&1";
     if (std::system(cmd.c_str()) != 0) spdlog::warn("pictures failed: see {}/logs/plot.log", out_dir);
   }

@@ -1,0 +1,217 @@
+// dynavoid-planner: forbidden pyramids, lag compensation and the jerk-limited
+// motion primitive (paper section 4), between dynavoid/obstacles +
+// dynavoid/vehicle_state + dynavoid/goal and dynavoid/trajectory. The method is
+// components/planner (no DDS); this node keeps the mission (waypoints in order,
+// repeated) and publishes a primitive at every new obstacle set and at least at
+// `rate_hz` from state updates.
+#include <cmath>
+
+#include "Goal.h"
+#include "GoalPubSubTypes.h"
+#include "MotionPrimitive.h"
+#include "MotionPrimitivePubSubTypes.h"
+#include "ObstacleArray.h"
+#include "ObstacleArrayPubSubTypes.h"
+#include "VehicleState.h"
+#include "VehicleStatePubSubTypes.h"
+#include "dynavoid/common/convert.hpp"
+#include "dynavoid/planner/planner.hpp"
+#include "dynavoid/runtime/node.hpp"
+
+using namespace dynavoid;
+using namespace dynavoid::runtime;
+
+namespace {
+
+struct PlannerNodeParams {
+  planner::PlannerParams core;
+  double rate_hz = 50;                          ///< minimum publish rate from state updates
+  std::vector<std::array<double, 3>> mission;   ///< used until a dynavoid/goal arrives
+  int mission_repeat = 1;
+  double mission_tolerance = 0.3;               ///< m
+};
+
+void read_node(ParamReader& r, PlannerNodeParams& p) {
+  planner::read(r, p.core);
+  r.get("rate_hz", p.rate_hz);
+  auto m = r.child("mission");
+  m.get("waypoints", p.mission);
+  m.get("repeat", p.mission_repeat);
+  m.get("tolerance", p.mission_tolerance);
+  m.finish();
+}
+
+Validation validate_node(const PlannerNodeParams& p) {
+  if (auto v = p.core.validate()) return v;
+  return first_invalid({require_positive("rate_hz", p.rate_hz),
+                        require_positive("mission.tolerance", p.mission_tolerance),
+                        p.mission_repeat < 1 ? Validation(Invalid{"mission.repeat", "must be >= 1"})
+                                             : std::nullopt});
+}
+
+std::uint8_t status_code(planner::PlanStatus s) {
+  using S = planner::PlanStatus;
+  switch (s) {
+    case S::kFree: return 0;
+    case S::kAvoiding:
+    case S::kEscaping: return 1;
+    case S::kDroppedObstacles: return 2;
+    case S::kNoSafeVelocity: return 3;
+    case S::kStale:
+    case S::kInvalidInput: return 4;
+    case S::kGoalReached: return 5;
+  }
+  return 6;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CommonOptions o;
+  CLI::App app{"dynavoid-planner: safe desired velocity by forbidden pyramids, then a "
+               "jerk-limited motion primitive toward the next waypoint"};
+  add_common_options(app, o);
+  if (int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
+  return run_node("dynavoid-planner", o, [&](NodeContext& ctx) -> int {
+    const auto params = load_params<PlannerNodeParams>(o, read_node, validate_node);
+    planner::Planner planner(params.core);
+    spdlog::info("mode {}, v_max {} m/s, a_max {} m/s^2, j_max {} m/s^3", params.core.mode,
+                 params.core.v_max, params.core.a_max, params.core.j_max);
+
+    // Mission state.
+    std::vector<Eigen::Vector3d> waypoints;
+    double tolerance = params.mission_tolerance;
+    std::size_t current = 0;
+    auto set_mission = [&](const std::vector<Eigen::Vector3d>& w, int repeat, double tol) {
+      waypoints.clear();
+      for (int r = 0; r < repeat; ++r) waypoints.insert(waypoints.end(), w.begin(), w.end());
+      tolerance = tol;
+      current = 0;
+      planner.reset();
+      spdlog::info("mission: {} waypoints (x{}), tolerance {} m", w.size(), repeat, tol);
+    };
+    {
+      std::vector<Eigen::Vector3d> w;
+      for (const auto& a : params.mission) w.emplace_back(a[0], a[1], a[2]);
+      if (!w.empty()) set_mission(w, params.mission_repeat, params.mission_tolerance);
+    }
+
+    std::optional<VehicleState> state;
+    ObstacleSet obstacles;
+    bool have_obstacles = false;
+    double obstacles_t_gap = std::nan("");
+    double last_publish = -1;
+    double t_pl = 0;
+    std::uint32_t seq = 0;
+    msg::MotionPrimitive out;
+
+    Writer<msg::MotionPrimitivePubSubType> traj_w(ctx.participant(), "dynavoid/trajectory", Qos::kCommand);
+
+    auto plan = [&] {
+      if (!state || waypoints.empty() || !have_obstacles) return;
+      const double now = ctx.clock().now_s();
+      // Advance the mission on the estimated position (the sim judges it on the truth).
+      while (current + 1 < waypoints.size() && (state->p - waypoints[current]).norm() <= tolerance) {
+        ++current;
+        ctx.diag().count("waypoints_reached");
+        spdlog::info("waypoint reached; next {}/{}: ({:.1f}, {:.1f}, {:.1f})", current + 1,
+                     waypoints.size(), waypoints[current].x(), waypoints[current].y(),
+                     waypoints[current].z());
+      }
+      const auto res = planner.step(*state, obstacles, waypoints[current], now, t_pl);
+      t_pl = res.step_time_s;
+      ctx.diag().record_ms("step", 1e3 * res.step_time_s);
+      ctx.diag().record_ms("t_opt", 1e3 * res.solver_time_s);
+      if (res.fallback_used) ctx.diag().count("solver_fallbacks");
+      if (!res.safe) ctx.diag().count("unsafe_steps");
+      if (res.status == planner::PlanStatus::kStale) {
+        ctx.diag().count("stale_inputs");
+        DYNAVOID_WARN_THROTTLED(ctx.throttle(), "stale", "inputs stale (t_pm {:.3f} s, t_dp {:.3f} s): braking to hover",
+                                res.t_pm, res.t_dp);
+      }
+      if (res.status == planner::PlanStatus::kNoSafeVelocity) {
+        ctx.diag().count("no_safe_velocity");
+        DYNAVOID_WARN_THROTTLED(ctx.throttle(), "nosafe", "no safe velocity: braking");
+      }
+      convert::to_msg(res.primitive, out);
+      out.header().seq(seq++);
+      for (int i = 0; i < 3; ++i) {
+        out.v_des()[i] = res.v_des[i];
+        out.waypoint()[i] = res.waypoint[i];
+      }
+      out.t_gap(obstacles_t_gap);
+      out.t_pl(res.t_pl);
+      out.t_ct(res.t_ct);
+      out.t_pm(res.t_pm);
+      out.t_dp(res.t_dp);
+      out.planner_time(res.step_time_s);
+      out.solver_time(res.solver_time_s);
+      out.safe(res.safe);
+      out.status(status_code(res.status));
+      out.obstacles_considered(static_cast<std::uint32_t>(res.obstacles_considered));
+      out.obstacles_dropped(static_cast<std::uint32_t>(res.obstacles_dropped));
+      out.lag_iterations(static_cast<std::uint32_t>(res.lag_iterations));
+      out.solver_fallback(res.fallback_used);
+      convert::to_msg(state->stamp, out.state_stamp());
+      convert::to_msg(obstacles.stamp, out.obstacles_stamp());
+      traj_w.write(out);
+      last_publish = now;
+    };
+
+    Reader<msg::VehicleStatePubSubType> state_r(
+        ctx.participant(), "dynavoid/vehicle_state", Qos::kState,
+        [&](const msg::VehicleState& m, const auto&) {
+          VehicleState s = convert::from_msg(m);
+          if (!s.p.allFinite() || !s.v.allFinite()) {
+            ctx.diag().count("invalid_state");
+            DYNAVOID_WARN_THROTTLED(ctx.throttle(), "badstate", "non-finite vehicle state skipped");
+            return;
+          }
+          if (state && s.stamp < state->stamp) {
+            ctx.diag().count("out_of_order_state");
+            return;
+          }
+          state = s;
+        });
+    Reader<msg::ObstacleArrayPubSubType> obstacles_r(
+        ctx.participant(), "dynavoid/obstacles", Qos::kCommand,
+        [&](const msg::ObstacleArray& m, const auto&) {
+          ObstacleSet s;
+          if (!convert::from_msg(m, s)) {
+            ctx.diag().count("invalid_obstacles");
+            DYNAVOID_WARN_THROTTLED(ctx.throttle(), "badobs", "malformed obstacle array skipped");
+            return;
+          }
+          if (have_obstacles && s.stamp < obstacles.stamp) {
+            ctx.diag().count("out_of_order_obstacles");
+            return;
+          }
+          obstacles = std::move(s);
+          obstacles_t_gap = m.t_gap();
+          have_obstacles = true;
+          plan();  // at every new obstacle set
+        });
+    Reader<msg::GoalPubSubType> goal_r(
+        ctx.participant(), "dynavoid/goal", Qos::kLatched, [&](const msg::Goal& g, const auto&) {
+          if (g.waypoints().size() % 3 != 0 || g.waypoints().empty()) {
+            ctx.diag().count("invalid_goal");
+            spdlog::warn("goal with {} coordinates ignored (need 3 per waypoint)", g.waypoints().size());
+            return;
+          }
+          std::vector<Eigen::Vector3d> w;
+          for (std::size_t i = 0; i < g.waypoints().size(); i += 3)
+            w.emplace_back(g.waypoints()[i], g.waypoints()[i + 1], g.waypoints()[i + 2]);
+          set_mission(w, std::max<int>(1, static_cast<int>(g.repeat())),
+                      g.tolerance() > 0 ? g.tolerance() : params.mission_tolerance);
+        });
+    ctx.loop().add(state_r);
+    ctx.loop().add(obstacles_r);
+    ctx.loop().add(goal_r);
+    const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(1.0 / params.rate_hz));
+    ctx.loop().every(period, [&] {
+      if (ctx.clock().now_s() - last_publish >= 0.9 / params.rate_hz) plan();
+    });
+    return ctx.run();
+  });
+}
