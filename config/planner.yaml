@@ -29,7 +29,7 @@ solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   t_v_min: 0.02             # s, lower bound of t_v
   t_v_max: 5.0              # s, upper bound of t_v
   speed_margin: 0.05        # speed along the jerk phase <= v_max (1 + margin) (extension)
-  settle_dv: 0.0            # m/s, |a_end| <= sqrt(2 j_max settle_dv): overshoot bound of v_des (extension); 0: off
+  settle_dv: 0.2            # m/s, |a_end| <= sqrt(2 j_max settle_dv) = 2.83 m/s^2: overshoot bound of v_des (extension); 0: off
 frontend:                   # waypoint front-end: angular search over static obstacles
   enabled: true             # false: w_p is always the mission goal
   lookahead_m: 6.0          # m, tested segment length / distance of w_p

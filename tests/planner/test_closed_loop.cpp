@@ -159,6 +159,9 @@ std::vector<Crosser> random_crossers(unsigned seed, int count) {
 PlannerParams loop_params() {
   PlannerParams p;
   p.t_pl_fixed_s = 0.0;
+  if (const char* e = std::getenv("PL_SETTLE")) p.solver.settle_dv = std::atof(e);
+  if (const char* e = std::getenv("PL_JMAX")) p.j_max = std::atof(e);
+  if (const char* e = std::getenv("PL_HORIZON")) p.collision_horizon_s = std::atof(e);
   return p;
 }
 
@@ -183,8 +186,10 @@ TEST(PlannerClosedLoop, RandomCrossersNoCollision) {
   int total_collisions = 0, worlds_failed = 0, legs = 0;
   double a_sum = 0, v_sum = 0;
   int samples = 0;
-  for (unsigned seed = 1; seed <= 12; ++seed) {
-    const auto cs = random_crossers(seed, 6);
+  const unsigned n_seeds = std::getenv("PL_SEEDS") ? std::atoi(std::getenv("PL_SEEDS")) : 12;
+  const int n_cross = std::getenv("PL_COUNT") ? std::atoi(std::getenv("PL_COUNT")) : 6;
+  for (unsigned seed = 1; seed <= n_seeds; ++seed) {
+    const auto cs = random_crossers(seed, n_cross);
     const FlightStats fs = fly(cs, loop_params(), 2);
     total_collisions += fs.collisions;
     worlds_failed += fs.collisions > 0 ? 1 : 0;
@@ -192,7 +197,7 @@ TEST(PlannerClosedLoop, RandomCrossersNoCollision) {
     a_sum += fs.a_sum, v_sum += fs.v_sum, samples += fs.samples;
     if (fs.collisions > 0) {
       std::printf("seed %u: %d collision substeps\n", seed, fs.collisions);
-      fly(cs, loop_params(), 2, true);
+      if (std::getenv("PLANNER_TRACE")) fly(cs, loop_params(), 2, true);
     }
   }
   std::printf("random worlds: collisions %d, legs %d/24, a_mean %.2f, v_mean %.2f\n",

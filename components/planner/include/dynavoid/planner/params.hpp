@@ -23,7 +23,7 @@ struct SolverParams {
   double t_v_min = 0.02;        ///< lower bound of t_v, s
   double t_v_max = 5.0;         ///< upper bound of t_v, s
   double speed_margin = 0.05;   ///< speed along the primitive <= v_max (1 + margin)
-  double settle_dv = 0.0;       ///< m/s, overshoot bound of v_des (see a_end_max); 0: off
+  double settle_dv = 0.2;       ///< m/s, overshoot bound of v_des (see a_end_max); 0: off
 };
 
 /// Waypoint front-end (heuristic angular search over static obstacles), YAML `frontend`.

@@ -16,9 +16,11 @@
 // Extension 2: the velocity reached after ramping a_{n+1} to zero at
 // j_max, v_des + a_{n+1} |a_{n+1}| / (2 j_max), must also respect v_lim: the paper's
 // primitive may end at full a_max; re-planned at 30 Hz the vehicle then arrives at
-// v_des with a_max and overshoots it by a_max^2 / (2 j_max) (0.9 m/s here). Optionally
-// (solver.settle_dv > 0) |a_{n+1}| <= sqrt(2 j_max settle_dv) bounds that overshoot in
-// every direction (off by default: it slows every manoeuvre down).
+// v_des with a_max and overshoots it by a_max^2 / (2 j_max) (0.9 m/s here).
+// Extension 3 (solver.settle_dv > 0, default 0.2 m/s): |a_{n+1}| <= sqrt(2 j_max
+// settle_dv) (2.83 m/s^2) bounds that overshoot in every direction. It makes large
+// velocity changes slower (t_v >= 2 |dv| / 2.83) but was the setting that kept the
+// closed-loop crossing test collision-free (README, performance).
 // When no t_v meets the constraints (e.g. |a_n| > a_max, or v_n = v_des with a large
 // a_n) the fallback is the smallest t_v with ||J|| <= j_max: ramp a_n down as fast as
 // the jerk limit allows.
