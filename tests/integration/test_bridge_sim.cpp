@@ -227,6 +227,8 @@ TEST(BridgeSim, ArmsOffboardFollowsPrimitiveWithinTenCentimetresAndHoversWhenItS
   }
   EXPECT_EQ(bridge.stop(), 0) << logs();
   EXPECT_EQ(sim.stop(), 0) << logs();
+  std::printf("bridge: %.2f s CPU, %.1f MiB peak RSS; sim: %.2f s CPU\n", bridge.cpu_s(),
+              bridge.max_rss_mb(), sim.cpu_s());
   const std::string bl = read_file(dir + "/bridge_sim_bridge.log");
   for (const char* ev : {"[offboard_active]", "[trajectory_tracking]", "[trajectory_stale]", "[hover_reached]"})
     EXPECT_NE(bl.find(ev), std::string::npos) << ev << "\n" << bl;
