@@ -10,7 +10,9 @@
 //       counted in dynavoid-camera's diagnostics and nothing crashes.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
+#include <filesystem>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -19,11 +21,13 @@
 #include <Eigen/Geometry>
 
 #include "DiagnosticsPubSubTypes.h"
+#include "GroundTruthPubSubTypes.h"
 #include "PointCloudPubSubTypes.h"
 #include "RgbdFramePubSubTypes.h"
 #include "VehicleStatePubSubTypes.h"
 #include "WorldCloudPubSubTypes.h"
 #include "dynavoid/runtime/dds.hpp"
+#include "dynavoid/runtime/diagnostics.hpp"
 #include "process_util.hpp"
 
 using namespace dynavoid;
@@ -219,6 +223,7 @@ TEST(IntegrationCamego, BoxLandsInWorldAtCameraRate) {
   int received = 0, in_window = 0, sent_in_window = 0;
   int bad_points = 0, checked_points = 0, overlapped = 0, stamp_mismatch = 0;
   int camera_received = 0;
+  std::vector<double> camera_ms, ego_ms;
   double worst_pose_err = 0, worst_centroid_err = 0, worst_t_gap = 0;
   bool intrinsics_ok = true;
   std::chrono::steady_clock::time_point first_rx{}, window_end{};
@@ -248,6 +253,7 @@ TEST(IntegrationCamego, BoxLandsInWorldAtCameraRate) {
     }
     while (camera_clouds.take(pc)) {
       ++camera_received;
+      camera_ms.push_back(pc.compute_ms());
       EXPECT_EQ(pc.header().frame_id(), "camera");
       EXPECT_GT(pc.raw_points(), 0u);
       EXPECT_GT(pc.compute_ms(), 0.0);
@@ -264,6 +270,7 @@ TEST(IntegrationCamego, BoxLandsInWorldAtCameraRate) {
       if (!sent_stamps.count(ns_of(wc.header().stamp()))) ++stamp_mismatch;
       EXPECT_EQ(wc.header().frame_id(), "E");
       if (wc.frames() == 2) ++overlapped;
+      ego_ms.push_back(wc.compute_ms());
       worst_t_gap = std::max(worst_t_gap, std::fabs(wc.t_gap()));
       // Pose: hovering, so compensated pose = the static one.
       const Eigen::Vector3d p(wc.camera_position()[0], wc.camera_position()[1], wc.camera_position()[2]);
@@ -302,6 +309,9 @@ TEST(IntegrationCamego, BoxLandsInWorldAtCameraRate) {
               in_window / window_s, sent_in_window, overlapped, stamp_mismatch, checked_points,
               bad_points, worst_pose_err, worst_centroid_err, 1e3 * worst_t_gap);
 
+  std::printf("camego: compute_ms camera p50 %.2f max %.2f, egomotion p50 %.3f max %.3f\n",
+              runtime::percentile(camera_ms, 0.5), runtime::percentile(camera_ms, 1.0),
+              runtime::percentile(ego_ms, 0.5), runtime::percentile(ego_ms, 1.0));
   ASSERT_TRUE(camera.running()) << logs();
   ASSERT_TRUE(ego.running()) << logs();
   ASSERT_GT(received, 0) << logs();
@@ -340,4 +350,126 @@ TEST(IntegrationCamego, BoxLandsInWorldAtCameraRate) {
   EXPECT_GT(rejected_enc, 0u);
   EXPECT_GT(rejected_size, 0u);
   EXPECT_GE(ego_out, static_cast<std::uint64_t>(received));
+}
+
+// GIVEN dynavoid-sim flying config/scenarios/smoke.yaml (a box 3.5 m ahead, 1.8 m
+//       left), its ground truth relayed as dynavoid/vehicle_state by this test (no
+//       bridge in the loop),
+// WHEN  dynavoid-camera and dynavoid-egomotion run on sim time,
+// THEN  dynavoid/cloud_world arrives for (nearly) every camera frame and holds the
+//       box's points inside its true box in E.
+TEST(IntegrationCamego, SimCameraEgomotionCloudsAtCameraRate) {
+  const std::string bin = DYNAVOID_BIN_DIR;
+  const std::string cfg = DYNAVOID_SOURCE_CONFIG_DIR;
+  if (!std::filesystem::exists(bin + "/dynavoid-sim")) GTEST_SKIP() << "dynavoid-sim not built";
+  const std::string dir = ::testing::TempDir();
+  const std::vector<std::string> common = {"--domain", std::to_string(kDomain), "--dds-profile",
+                                           "loopback"};
+  runtime::ParticipantOptions po;
+  po.domain = kDomain;
+  po.profile = "loopback";
+  po.name = "test_camego_sim";
+  runtime::Participant part(po);
+  runtime::Reader<msg::GroundTruthPubSubType> truth(part, "sim/ground_truth", runtime::Qos::kRecord);
+  runtime::Writer<msg::VehicleStatePubSubType> states(part, "dynavoid/vehicle_state",
+                                                       runtime::Qos::kState);
+  runtime::Reader<msg::WorldCloudPubSubType> world(part, "dynavoid/cloud_world", runtime::Qos::kRecord);
+  runtime::Reader<msg::PointCloudPubSubType> camera_clouds(part, "dynavoid/cloud_camera",
+                                                           runtime::Qos::kRecord);
+  msg::PointCloud pc;
+  std::vector<double> camera_ms, ego_ms, camera_points;
+
+  auto args = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> a = {bin + "/" + name};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  runtime::Process camera(args("dynavoid-camera", {"--config", cfg + "/camera.yaml", "--use-sim-time"}),
+                          dir + "/camego_sim_camera.log");
+  runtime::Process ego(args("dynavoid-egomotion",
+                            {"--config", cfg + "/egomotion.yaml", "--use-sim-time", "--set",
+                             "mount.xyz=[0.1,0,0]", "--set", "mount.rpy_deg=[0,0,0]"}),
+                       dir + "/camego_sim_egomotion.log");
+  runtime::Process simp(args("dynavoid-sim", {"--config", cfg + "/sim.yaml", "--scenario",
+                                              cfg + "/scenarios/smoke.yaml"}),
+                        dir + "/camego_sim_sim.log");
+  ASSERT_TRUE(camera.started() && ego.started() && simp.started());
+  auto logs = [&] {
+    return "--- sim log:\n" + test::read_file(dir + "/camego_sim_sim.log") + "--- camera log:\n" +
+           test::read_file(dir + "/camego_sim_camera.log") + "--- egomotion log:\n" +
+           test::read_file(dir + "/camego_sim_egomotion.log");
+  };
+
+  msg::GroundTruth gt;
+  msg::VehicleState vs;
+  msg::WorldCloud wc;
+  int frames_in_window = 0, clouds = 0, clouds_in_window = 0, box_points = 0;
+  std::array<float, 6> box{};  // aabb of obstacle 0 (the static box), E
+  bool have_box = false;
+  std::chrono::steady_clock::time_point first{}, end{};
+  const auto deadline = std::chrono::steady_clock::now() + 90s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (clouds > 0 && std::chrono::steady_clock::now() >= end) break;
+    while (truth.take(gt)) {
+      if (clouds > 0) ++frames_in_window;
+      if (gt.count() > 0 && gt.aabb_min().size() >= 3) {
+        for (int i = 0; i < 3; ++i) {
+          box[i] = gt.aabb_min()[i];
+          box[3 + i] = gt.aabb_max()[i];
+        }
+        have_box = true;
+      }
+      vs.header() = gt.header();
+      vs.header().frame_id("E");
+      vs.position() = gt.position();
+      vs.velocity() = gt.velocity();
+      vs.acceleration() = gt.acceleration();
+      vs.orientation() = gt.orientation();
+      vs.angular_velocity() = {0, 0, 0};
+      states.write(vs);
+    }
+    while (camera_clouds.take(pc)) {
+      camera_ms.push_back(pc.compute_ms());
+      camera_points.push_back(static_cast<double>(pc.rgb().size()));
+    }
+    while (world.take(wc)) {
+      ego_ms.push_back(wc.compute_ms());
+      if (clouds == 0) {
+        first = std::chrono::steady_clock::now();
+        end = first + 5s;
+      } else {
+        ++clouds_in_window;
+      }
+      ++clouds;
+      if (have_box) {
+        for (std::size_t i = 0; i + 2 < wc.xyz().size(); i += 3) {
+          bool inside = true;
+          for (int a = 0; a < 3; ++a)
+            inside = inside && wc.xyz()[i + a] >= box[a] - 0.15f && wc.xyz()[i + a] <= box[3 + a] + 0.15f;
+          if (inside) ++box_points;
+        }
+      }
+    }
+    if (!camera.running() || !ego.running() || !simp.running()) break;
+    std::this_thread::sleep_for(1ms);
+  }
+  const double window_s = std::chrono::duration<double>(end - first).count();
+  std::printf("camego sim: camera frames %d, world clouds %d in %.1f s (%.1f Hz), box points %d\n",
+              frames_in_window, clouds_in_window, window_s, clouds_in_window / window_s, box_points);
+  std::printf("camego sim: compute_ms camera p50 %.2f max %.2f (%.0f points p50), egomotion "
+              "p50 %.3f max %.3f\n",
+              runtime::percentile(camera_ms, 0.5), runtime::percentile(camera_ms, 1.0),
+              runtime::percentile(camera_points, 0.5), runtime::percentile(ego_ms, 0.5),
+              runtime::percentile(ego_ms, 1.0));
+  ASSERT_TRUE(camera.running()) << logs();
+  ASSERT_TRUE(ego.running()) << logs();
+  ASSERT_TRUE(simp.running()) << logs();
+  ASSERT_GT(clouds, 0) << logs();
+  EXPECT_GT(frames_in_window, 0) << logs();
+  EXPECT_GE(clouds_in_window, static_cast<int>(0.8 * frames_in_window)) << logs();
+  EXPECT_GT(box_points, 0);
+  EXPECT_EQ(camera.stop(), 0);
+  EXPECT_EQ(ego.stop(), 0);
+  simp.stop();
 }
