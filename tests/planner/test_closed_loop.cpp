@@ -183,7 +183,7 @@ TEST(PlannerClosedLoop, ThreeCrossersNoCollision) {
 
 TEST(PlannerClosedLoop, RandomCrossersNoCollision) {
   // GIVEN 12 seeded worlds of 6 timed crossers each, one round trip per world
-  int total_collisions = 0, worlds_failed = 0, legs = 0;
+  int total_collisions = 0, worlds_failed = 0, legs = 0, fallbacks = 0, no_safe = 0;
   double a_sum = 0, v_sum = 0;
   int samples = 0;
   const unsigned n_seeds = std::getenv("PL_SEEDS") ? std::atoi(std::getenv("PL_SEEDS")) : 12;
@@ -195,14 +195,17 @@ TEST(PlannerClosedLoop, RandomCrossersNoCollision) {
     worlds_failed += fs.collisions > 0 ? 1 : 0;
     legs += fs.legs_done;
     a_sum += fs.a_sum, v_sum += fs.v_sum, samples += fs.samples;
+    fallbacks += fs.fallbacks, no_safe += fs.no_safe;
     if (fs.collisions > 0) {
       std::printf("seed %u: %d collision substeps\n", seed, fs.collisions);
       if (std::getenv("PLANNER_TRACE")) fly(cs, loop_params(), 2, true);
     }
   }
-  std::printf("random worlds: collisions %d, legs %d/24, a_mean %.2f, v_mean %.2f\n",
-              total_collisions, legs, a_sum / samples, v_sum / samples);
+  std::printf("random worlds: collisions %d, legs %d/%u, a_mean %.2f, v_mean %.2f, steps %d, "
+              "fallbacks %d, no_safe %d\n",
+              total_collisions, legs, 2 * n_seeds, a_sum / samples, v_sum / samples, samples,
+              fallbacks, no_safe);
   EXPECT_EQ(total_collisions, 0);
   EXPECT_EQ(worlds_failed, 0);
-  EXPECT_EQ(legs, 24);
+  EXPECT_EQ(legs, static_cast<int>(2 * n_seeds));
 }
