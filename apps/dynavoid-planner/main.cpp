@@ -29,11 +29,25 @@ struct PlannerNodeParams {
   std::vector<std::array<double, 3>> mission;   ///< used until a dynavoid/goal arrives
   int mission_repeat = 1;
   double mission_tolerance = 0.3;               ///< m
+  double status_log_period_s = 1.0;             ///< s between status lines in the log; 0 = every step
+  /// Re-plan from the previous primitive's state at the state stamp (the reference
+  /// the flight controller is tracking) instead of the measured state, while the
+  /// two agree within the limits below. Re-planning from the measured state every
+  /// 20-30 ms makes each new primitive start where the vehicle already is, so the
+  /// controller's feedback terms vanish and only the acceleration feed-forward
+  /// moves it: decelerations then lag by seconds.
+  bool replan_from_reference = true;
+  double reference_max_position_error = 0.5;    ///< m, beyond: restart from the measured state
+  double reference_max_velocity_error = 1.0;    ///< m/s, beyond: restart from the measured state
 };
 
 void read_node(ParamReader& r, PlannerNodeParams& p) {
   planner::read(r, p.core);
   r.get("rate_hz", p.rate_hz);
+  r.get("status_log_period_s", p.status_log_period_s);
+  r.get("replan_from_reference", p.replan_from_reference);
+  r.get("reference_max_position_error", p.reference_max_position_error);
+  r.get("reference_max_velocity_error", p.reference_max_velocity_error);
   auto m = r.child("mission");
   m.get("waypoints", p.mission);
   m.get("repeat", p.mission_repeat);
@@ -44,6 +58,8 @@ void read_node(ParamReader& r, PlannerNodeParams& p) {
 Validation validate_node(const PlannerNodeParams& p) {
   if (auto v = p.core.validate()) return v;
   return first_invalid({require_positive("rate_hz", p.rate_hz),
+                        require_positive("reference_max_position_error", p.reference_max_position_error),
+                        require_positive("reference_max_velocity_error", p.reference_max_velocity_error),
                         require_positive("mission.tolerance", p.mission_tolerance),
                         p.mission_repeat < 1 ? Validation(Invalid{"mission.repeat", "must be >= 1"})
                                              : std::nullopt});
@@ -102,6 +118,10 @@ int main(int argc, char** argv) {
     double obstacles_t_gap = std::nan("");
     double last_publish = -1;
     double t_pl = 0;
+    double last_status_log = -1e9;
+    MotionPrimitive reference;
+    bool have_reference = false;
+    const double status_log_period = params.status_log_period_s;
     std::uint32_t seq = 0;
     msg::MotionPrimitive out;
 
@@ -118,7 +138,21 @@ int main(int argc, char** argv) {
                      waypoints.size(), waypoints[current].x(), waypoints[current].y(),
                      waypoints[current].z());
       }
-      const auto res = planner.step(*state, obstacles, waypoints[current], now, t_pl);
+      VehicleState start = *state;
+      if (params.replan_from_reference && have_reference) {
+        const KinematicState ref = sample(reference, state->stamp);
+        if ((ref.p - state->p).norm() <= params.reference_max_position_error &&
+            (ref.v - state->v).norm() <= params.reference_max_velocity_error) {
+          start.p = ref.p;
+          start.v = ref.v;
+          start.a = ref.a;
+        } else {
+          ctx.diag().count("reference_resets");
+        }
+      }
+      const auto res = planner.step(start, obstacles, waypoints[current], now, t_pl);
+      reference = res.primitive;
+      have_reference = true;
       t_pl = res.step_time_s;
       ctx.diag().record_ms("step", 1e3 * res.step_time_s);
       ctx.diag().record_ms("t_opt", 1e3 * res.solver_time_s);
@@ -132,6 +166,19 @@ int main(int argc, char** argv) {
       if (res.status == planner::PlanStatus::kNoSafeVelocity) {
         ctx.diag().count("no_safe_velocity");
         DYNAVOID_WARN_THROTTLED(ctx.throttle(), "nosafe", "no safe velocity: braking");
+      }
+      if (now - last_status_log >= status_log_period) {
+        last_status_log = now;
+        spdlog::info("t={:.2f} {} p=({:.2f},{:.2f},{:.2f}) v_des=({:.2f},{:.2f},{:.2f}) w_p=({:.2f},{:.2f},{:.2f}) "
+                     "obstacles {} (+{} dropped) t_dp {:.3f} s | v0=({:.2f},{:.2f},{:.2f}) a0=({:.2f},{:.2f},{:.2f}) "
+                     "j=({:.1f},{:.1f},{:.1f}) t_v {:.2f}{}",
+                     now, planner::to_string(res.status), state->p.x(), state->p.y(), state->p.z(),
+                     res.v_des.x(), res.v_des.y(), res.v_des.z(), res.waypoint.x(), res.waypoint.y(),
+                     res.waypoint.z(), res.obstacles_considered, res.obstacles_dropped, res.t_dp,
+                     res.primitive.v0.x(), res.primitive.v0.y(), res.primitive.v0.z(), res.primitive.a0.x(),
+                     res.primitive.a0.y(), res.primitive.a0.z(), res.primitive.jerk.x(),
+                     res.primitive.jerk.y(), res.primitive.jerk.z(), res.primitive.t_v,
+                     res.fallback_used ? " (fallback)" : "");
       }
       convert::to_msg(res.primitive, out);
       out.header().seq(seq++);
