@@ -314,6 +314,18 @@ int main(int argc, char** argv) {
         args.push_back("mount.rpy_deg=[" + std::to_string(m.mount_rpy_deg[0]) + "," +
                        std::to_string(m.mount_rpy_deg[1]) + "," +
                        std::to_string(m.mount_rpy_deg[2]) + "]");
+        for (const auto& kv : std::vector<std::pair<std::string, std::string>>{
+                 {"camera.width", std::to_string(m.width)},
+                 {"camera.height", std::to_string(m.height)},
+                 {"camera.hfov_deg", std::to_string(m.hfov_deg)},
+                 {"camera.vfov_deg", std::to_string(m.vfov_deg)},
+                 {"camera.max_range", std::to_string(m.max_range)}}) {
+          args.push_back("--set");
+          args.push_back(kv.first + "=" + kv.second);
+        }
+      } else {
+        args.push_back("--set");
+        args.push_back("max_distance=" + std::to_string(scenario.camera.max_range));
       }
     }
     if (comp == "planner") {

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Benchmarks, outside ctest. Writes bench/results.md and bench/results.json with the
+# machine and the commit.
+#   scripts/bench.sh            every Google Benchmark (median and p99 over 5 repetitions)
+#   scripts/bench.sh --paper    also the paper's tables: crossing-20 (oracle: dynamic and
+#                               static planner; full pipeline) and perception-hover with
+#                               each ablation, through dynavoid-run (tens of minutes)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PAPER=0
+[ "${1:-}" = "--paper" ] && PAPER=1
+scripts/setup.sh
+scripts/build.sh >/dev/null
+mkdir -p bench/raw
+PY=/usr/bin/python3
+COMMIT=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+MACHINE="$(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(uname -m), load $(cut -d' ' -f1-3 /proc/loadavg)"
+
+for b in build/bin/bench_*; do
+  [ -x "$b" ] || continue
+  name=$(basename "$b")
+  echo "bench: $name"
+  "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+       --benchmark_out="bench/raw/$name.json" --benchmark_out_format=json >/dev/null
+done
+
+if [ "$PAPER" = 1 ]; then
+  run() {  # tag scenario args...
+    local tag=$1 scen=$2; shift 2
+    echo "paper: $tag"
+    build/bin/dynavoid-run "$scen" --out "bench/raw/run-$tag" "$@" > "bench/raw/run-$tag.log" 2>&1 || true
+  }
+  run crossing-oracle-dynamic config/scenarios/crossing-20.yaml
+  run crossing-oracle-static config/scenarios/crossing-20.yaml --set planner.mode=static
+  run crossing-pipeline config/scenarios/crossing-20.yaml --set scenario.perception=pipeline
+  run hover-full config/scenarios/perception-hover.yaml
+  run hover-no-feature config/scenarios/perception-hover.yaml --set perception.use_feature_vector=false
+  run hover-no-trackpoint config/scenarios/perception-hover.yaml --set perception.use_track_point=false
+  run hover-no-overlap config/scenarios/perception-hover.yaml --set egomotion.overlap=false
+fi
+
+"$PY" - "$COMMIT" "$MACHINE" <<'PYEOF'
+import glob, json, os, sys
+commit, machine = sys.argv[1], sys.argv[2]
+out = {"commit": commit, "machine": machine, "benchmarks": {}, "runs": {}}
+md = ["# dynavoid benchmarks", "", f"commit {commit}; machine: {machine}", "",
+      "## Google Benchmarks (5 repetitions)", "",
+      "| benchmark | median real | median cpu | p99 real |", "|---|---|---|---|"]
+for f in sorted(glob.glob("bench/raw/bench_*.json")):
+    data = json.load(open(f))
+    rows = {}
+    for b in data.get("benchmarks", []):
+        agg = b.get("aggregate_name")
+        if not agg:
+            continue
+        rows.setdefault(b["run_name"], {})[agg] = b
+    for name, aggs in rows.items():
+        med = aggs.get("median", {})
+        p99 = aggs.get("p99", {})
+        unit = med.get("time_unit", "ns")
+        entry = {"median_real": med.get("real_time"), "median_cpu": med.get("cpu_time"),
+                 "p99_real": p99.get("real_time"), "unit": unit}
+        out["benchmarks"][name] = entry
+        fmt = lambda v: "n/a" if v is None else f"{v:.3g} {unit}"
+        md.append(f"| {name} | {fmt(entry['median_real'])} | {fmt(entry['median_cpu'])} | {fmt(entry['p99_real'])} |")
+paper = {"a_mean": 2.96, "v_mean": 2.24, "l_traj_m": 25.21, "mota": 0.843, "motp_m": 0.15, "vel_err_mps": 0.21}
+runs = sorted(glob.glob("bench/raw/run-*/report.json"))
+if runs:
+    md += ["", "## The paper's tables (dynavoid-run)", "",
+           "| run | completed | collisions | a_mean | v_mean | l_traj | MOTA | MOTP | vel_err | t_opt p50 ms | e2e p50 ms |",
+           "|---|---|---|---|---|---|---|---|---|---|---|",
+           "| paper | | | 2.96 | 2.24 | 25.21 | 0.843 | 0.15 | 0.21 | 3.15 | |"]
+    for f in runs:
+        r = json.load(open(f))
+        tag = os.path.basename(os.path.dirname(f))[4:]
+        out["runs"][tag] = r
+        p = r.get("perception") or {}
+        t = r.get("timing_ms") or {}
+        g = lambda v: "null" if v is None else (f"{v:.3g}" if isinstance(v, float) else str(v))
+        md.append(f"| {tag} | {r.get('completed')} | {r.get('collisions')} | {g(r.get('a_mean'))} | {g(r.get('v_mean'))} | "
+                  f"{g(r.get('l_traj_m'))} | {g(p.get('mota'))} | {g(p.get('motp_m'))} | {g(p.get('vel_err_mps'))} | "
+                  f"{g(t.get('t_opt_p50'))} | {g(t.get('e2e_p50'))} |")
+os.makedirs("bench", exist_ok=True)
+json.dump(out, open("bench/results.json", "w"), indent=2)
+open("bench/results.md", "w").write("\n".join(md) + "\n")
+print("bench/results.md bench/results.json")
+PYEOF
