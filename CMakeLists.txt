@@ -70,3 +70,26 @@ endforeach()
 if(DYNAVOID_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# --- install and package ------------------------------------------------------
+# Binaries (each app installs itself), configs, DDS profiles, units, the report
+# plotter. `cmake --install build --prefix /usr` lays out a system install;
+# `cpack --config build/CPackConfig.cmake` builds dynavoid_<version>_amd64.deb.
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dynavoid/config
+        PATTERN "dds" EXCLUDE)
+install(FILES config/dds/profiles.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/dynavoid/dds)
+install(FILES scripts/plot_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/dynavoid
+        PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(GLOB DYNAVOID_UNITS scripts/systemd/*.service scripts/systemd/*.target)
+install(FILES ${DYNAVOID_UNITS} DESTINATION lib/systemd/system)
+install(FILES scripts/systemd/dynavoid.env DESTINATION ${CMAKE_INSTALL_DATADIR}/dynavoid/systemd)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME dynavoid)
+set(CPACK_PACKAGE_CONTACT "dynavoid engineers")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fastdds-tools, python3-matplotlib")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
