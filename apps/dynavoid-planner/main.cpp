@@ -138,19 +138,21 @@ int main(int argc, char** argv) {
                      waypoints.size(), waypoints[current].x(), waypoints[current].y(),
                      waypoints[current].z());
       }
-      VehicleState start = *state;
+      // Re-plan from the reference when it agrees with the measured state: the core
+      // samples it at the new primitive's t0 (jerk included); the measured state is
+      // used for the checks (goal, staleness) and the heading.
+      bool use_reference = false;
       if (params.replan_from_reference && have_reference) {
         const KinematicState ref = sample(reference, state->stamp);
         if ((ref.p - state->p).norm() <= params.reference_max_position_error &&
             (ref.v - state->v).norm() <= params.reference_max_velocity_error) {
-          start.p = ref.p;
-          start.v = ref.v;
-          start.a = ref.a;
+          use_reference = true;
         } else {
           ctx.diag().count("reference_resets");
         }
       }
-      const auto res = planner.step(start, obstacles, waypoints[current], now, t_pl);
+      const auto res = planner.step(*state, obstacles, waypoints[current], now, t_pl,
+                                    use_reference ? &reference : nullptr);
       reference = res.primitive;
       have_reference = true;
       t_pl = res.step_time_s;
@@ -170,11 +172,12 @@ int main(int argc, char** argv) {
       if (now - last_status_log >= status_log_period) {
         last_status_log = now;
         spdlog::info("t={:.2f} {} p=({:.2f},{:.2f},{:.2f}) v_des=({:.2f},{:.2f},{:.2f}) w_p=({:.2f},{:.2f},{:.2f}) "
-                     "obstacles {} (+{} dropped) t_dp {:.3f} s | v0=({:.2f},{:.2f},{:.2f}) a0=({:.2f},{:.2f},{:.2f}) "
+                     "obstacles {} (+{} dropped) t_dp {:.3f} s | t0 {:.3f} p0=({:.2f},{:.2f},{:.2f}) v0=({:.2f},{:.2f},{:.2f}) a0=({:.2f},{:.2f},{:.2f}) "
                      "j=({:.1f},{:.1f},{:.1f}) t_v {:.2f}{}",
                      now, planner::to_string(res.status), state->p.x(), state->p.y(), state->p.z(),
                      res.v_des.x(), res.v_des.y(), res.v_des.z(), res.waypoint.x(), res.waypoint.y(),
                      res.waypoint.z(), res.obstacles_considered, res.obstacles_dropped, res.t_dp,
+                     res.primitive.t0, res.primitive.p0.x(), res.primitive.p0.y(), res.primitive.p0.z(),
                      res.primitive.v0.x(), res.primitive.v0.y(), res.primitive.v0.z(), res.primitive.a0.x(),
                      res.primitive.a0.y(), res.primitive.a0.z(), res.primitive.jerk.x(),
                      res.primitive.jerk.y(), res.primitive.jerk.z(), res.primitive.t_v,

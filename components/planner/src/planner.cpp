@@ -39,8 +39,15 @@ PlanResult Planner::step(const VehicleState& state, const ObstacleSet& obstacles
 
 PlanResult Planner::step(const VehicleState& state, const ObstacleSet& obstacles,
                          const Eigen::Vector3d& goal, TimeS now, double t_pl) {
+  return step(state, obstacles, goal, now, t_pl, nullptr);
+}
+
+PlanResult Planner::step(const VehicleState& state, const ObstacleSet& obstacles,
+                         const Eigen::Vector3d& goal, TimeS now, double t_pl,
+                         const MotionPrimitive* reference) {
   const auto t_begin = std::chrono::steady_clock::now();
-  PlanResult r = step_impl(state, obstacles, goal, now, std::isfinite(t_pl) ? t_pl : 0.0);
+  PlanResult r =
+      step_impl(state, obstacles, goal, now, std::isfinite(t_pl) ? t_pl : 0.0, reference);
   r.step_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   last_step_time_s_ = r.step_time_s;
   ++counters_.steps;
@@ -64,7 +71,8 @@ double Planner::yaw_for(const Eigen::Vector3d& v_des, const VehicleState& state)
 }
 
 PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obstacles,
-                              const Eigen::Vector3d& goal, TimeS now, double t_pl) {
+                              const Eigen::Vector3d& goal, TimeS now, double t_pl,
+                              const MotionPrimitive* reference) {
   PlanResult r;
   r.t_pl = t_pl;
   r.t_ct = params_.t_ct;
@@ -92,6 +100,14 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   start.p = compensate_position(state.p, state.v, state.a, tau);
   start.v = state.v + tau * state.a;
   start.a = state.a;
+  if (reference) {
+    const KinematicState ref = sample(*reference, start.t0);
+    if (ref.p.allFinite() && ref.v.allFinite() && ref.a.allFinite()) {
+      start.p = ref.p;
+      start.v = ref.v;
+      start.a = ref.a;
+    }
+  }
   r.p_hat = start.p;
 
   auto brake_to = [&](const Eigen::Vector3d& v_target, PlanStatus status) {

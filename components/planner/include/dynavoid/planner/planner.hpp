@@ -69,6 +69,17 @@ class Planner {
   /// Same with an explicit t_pl (s), e.g. in simulation time.
   PlanResult step(const VehicleState& state, const ObstacleSet& obstacles,
                   const Eigen::Vector3d& goal, TimeS now, double t_pl);
+  /// Same, re-planning from a reference primitive (the one the flight controller is
+  /// tracking): the start state at t0 = stamp + t_pl + t_ct + t_pm is the reference
+  /// sampled at t0 with its own jerk, instead of eq. 9's constant-acceleration
+  /// propagation of `state` (which is then used for the stale/goal checks and yaw
+  /// only). Sampling the reference at the state stamp and propagating it by eq. 9
+  /// instead loses the jerk over tau every step (and, when the re-plan period is
+  /// shorter than tau, samples it before its own t0, where it is held): the
+  /// reference's acceleration then barely follows its jerk. nullptr: as above.
+  PlanResult step(const VehicleState& state, const ObstacleSet& obstacles,
+                  const Eigen::Vector3d& goal, TimeS now, double t_pl,
+                  const MotionPrimitive* reference);
 
   const PlannerCounters& counters() const { return counters_; }
   const PlannerParams& params() const { return params_; }
@@ -79,7 +90,8 @@ class Planner {
 
  private:
   PlanResult step_impl(const VehicleState& state, const ObstacleSet& obstacles,
-                       const Eigen::Vector3d& goal, TimeS now, double t_pl);
+                       const Eigen::Vector3d& goal, TimeS now, double t_pl,
+                       const MotionPrimitive* reference);
   double yaw_for(const Eigen::Vector3d& v_des, const VehicleState& state) const;
 
   PlannerParams params_;
