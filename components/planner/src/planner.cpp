@@ -113,7 +113,9 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   auto brake_to = [&](const Eigen::Vector3d& v_target, PlanStatus status) {
     Eigen::Vector3d v = v_target;
     if (v.norm() > params_.v_max) v *= params_.v_max / v.norm();
-    PrimitiveSolution s = solver_.solve_min_time(start, v);
+    // Hover at the goal: end with a settle-able acceleration (a_end_max), so that the
+    // vehicle stops where the brake ends; stale / no-safe brakes keep a_max.
+    PrimitiveSolution s = solver_.solve_min_time(start, v, status == PlanStatus::kGoalReached);
     r.primitive = s.primitive;
     r.primitive.waypoint = r.waypoint;
     r.primitive.yaw = yaw_for(Eigen::Vector3d::Zero(), state);

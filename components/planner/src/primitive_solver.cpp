@@ -156,12 +156,17 @@ PrimitiveSolution PrimitiveSolver::solve(const PrimitiveStart& start, const Eige
 }
 
 PrimitiveSolution PrimitiveSolver::solve_min_time(const PrimitiveStart& start,
-                                                  const Eigen::Vector3d& v_des) {
+                                                  const Eigen::Vector3d& v_des, bool settle) {
   const auto t_begin = std::chrono::steady_clock::now();
   PrimitiveSolution s;
   set_problem(start, v_des, start.p);
-  const double t = smallest_feasible_t_v(start.v, start.a, v_des, params_.a_max, params_.j_max,
-                                         params_.solver.t_v_min, params_.solver.t_v_max);
+  // settle: the end-acceleration bound of solve(). With a_max the brake ends at rest with
+  // |a_{n+1}| up to a_max, after which sample() drops the acceleration to zero and the
+  // vehicle (which cannot drop it faster than its jerk allows) overshoots the hover point.
+  const double t = smallest_feasible_t_v(start.v, start.a, v_des,
+                                         settle ? prob_.a_end_max : params_.a_max,
+                                         params_.j_max, params_.solver.t_v_min,
+                                         params_.solver.t_v_max);
   fill(s, start, t);
   s.t_opt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return s;

@@ -75,7 +75,11 @@ class PrimitiveSolver {
   /// The fastest feasible primitive to v_des (braking, hover): closed-form smallest
   /// feasible t_v under the paper's a_max / j_max only (no settle or speed bound: braking
   /// is at full a_max), no NLopt, not counted as a fallback.
-  PrimitiveSolution solve_min_time(const PrimitiveStart& start, const Eigen::Vector3d& v_des);
+  /// settle: bound |a_{n+1}| by params.a_end_max() (as solve() does) instead of a_max,
+  /// for a brake that should come to rest where it ends (hover at the goal); without it
+  /// (emergency brakes) the primitive may end at rest with |a_{n+1}| up to a_max.
+  PrimitiveSolution solve_min_time(const PrimitiveStart& start, const Eigen::Vector3d& v_des,
+                                   bool settle = false);
 
   /// Objective of eq. 20 at t_v (for tests and benchmarks).
   double objective(double t_v) const;
