@@ -29,6 +29,7 @@
 #include <fastrtps/types/DynamicDataFactory.h>
 #include <fastrtps/types/DynamicPubSubType.h>
 #include <fastrtps/types/DynamicType.h>
+#include <fastrtps/types/DynamicTypeMember.h>
 #include <fastrtps/types/MemberDescriptor.h>
 #include <fastrtps/types/TypeDescriptor.h>
 #include <fastrtps/types/TypeObjectFactory.h>
@@ -37,7 +38,7 @@
 #include "dynavoid/runtime/dds.hpp"
 #include "dynavoid/runtime/node.hpp"
 
-namespace dds = eprosima::fastdds::dds;
+namespace fdds = eprosima::fastdds::dds;
 namespace types = eprosima::fastrtps::types;
 using eprosima::fastrtps::types::ReturnCode_t;
 
@@ -50,16 +51,16 @@ struct EndpointInfo {
   std::set<std::string> writers, readers;  // participant names
 };
 
-class Discovery : public dds::DomainParticipantListener {
+class Discovery : public fdds::DomainParticipantListener {
  public:
-  void on_participant_discovery(dds::DomainParticipant*,
+  void on_participant_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     std::lock_guard<std::mutex> l(m_);
     const std::string guid = guid_prefix(info.info.m_guid.guidPrefix);
     if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT)
       names_[guid] = info.info.m_participantName.to_string();
   }
-  void on_publisher_discovery(dds::DomainParticipant*,
+  void on_publisher_discovery(fdds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
     std::lock_guard<std::mutex> l(m_);
@@ -67,7 +68,7 @@ class Discovery : public dds::DomainParticipantListener {
     e.type = info.info.typeName().to_string();
     e.writers.insert(guid_prefix(info.info.guid().guidPrefix));
   }
-  void on_subscriber_discovery(dds::DomainParticipant*,
+  void on_subscriber_discovery(fdds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER) return;
     std::lock_guard<std::mutex> l(m_);
@@ -232,14 +233,14 @@ int main(int argc, char** argv) {
   }
   dynavoid::runtime::install_signal_handling([] { g_stop = true; });
   dynavoid::msgs::register_all_types();
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   const std::string file = dynavoid::runtime::find_profiles_file(profiles);
   if (!file.empty() && factory->load_XML_profiles_file(file) == ReturnCode_t::RETCODE_OK)
     factory->get_participant_qos_from_profile(profile, qos);
   qos.name("dynavoid-spy");
   Discovery listener;
-  dds::DomainParticipant* p = factory->create_participant(domain, qos, &listener, dds::StatusMask::none());
+  fdds::DomainParticipant* p = factory->create_participant(domain, qos, &listener, fdds::StatusMask::none());
   if (!p) {
     std::fprintf(stderr, "dynavoid-spy: cannot create a participant on domain %d\n", domain);
     return 1;
@@ -281,17 +282,18 @@ int main(int argc, char** argv) {
   auto* tof = types::TypeObjectFactory::get_instance();
   const types::TypeIdentifier* id = tof->get_type_identifier_trying_complete(type_name);
   const types::TypeObject* obj = id ? tof->get_type_object(id) : nullptr;
-  types::DynamicType_ptr dyn = id ? tof->build_dynamic_type(type_name, id, obj) : nullptr;
+  types::DynamicType_ptr dyn;
+  if (id) dyn = tof->build_dynamic_type(type_name, id, obj);
   if (!dyn) {
     std::fprintf(stderr, "dynavoid-spy: type %s of %s is not one of dynavoid's\n", type_name.c_str(), topic.c_str());
     cleanup();
     return 1;
   }
-  dds::TypeSupport ts(new types::DynamicPubSubType(dyn));
+  fdds::TypeSupport ts(new types::DynamicPubSubType(dyn));
   ts.register_type(p);
-  dds::Topic* t = p->create_topic(topic, type_name, dds::TOPIC_QOS_DEFAULT);
-  dds::Subscriber* sub = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  dds::DataReader* r = t && sub ? sub->create_datareader(t, dynavoid::runtime::reader_qos(dynavoid::runtime::Qos::kRecord)) : nullptr;
+  fdds::Topic* t = p->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+  fdds::Subscriber* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataReader* r = t && sub ? sub->create_datareader(t, dynavoid::runtime::reader_qos(dynavoid::runtime::Qos::kRecord)) : nullptr;
   if (!r) {
     std::fprintf(stderr, "dynavoid-spy: cannot read %s\n", topic.c_str());
     cleanup();
@@ -299,19 +301,20 @@ int main(int argc, char** argv) {
   }
   // Sim time for latency: follow `clock` when asked.
   std::atomic<double> sim_now{NAN};
-  dds::DataReader* clock_r = nullptr;
+  fdds::DataReader* clock_r = nullptr;
   types::DynamicType_ptr clock_type;
   if (sim_time) {
     const types::TypeIdentifier* cid = tof->get_type_identifier_trying_complete("dynavoid::msg::Clock");
     clock_type = tof->build_dynamic_type("dynavoid::msg::Clock", cid, tof->get_type_object(cid));
-    dds::TypeSupport cts(new types::DynamicPubSubType(clock_type));
+    fdds::TypeSupport cts(new types::DynamicPubSubType(clock_type));
     cts.register_type(p);
-    dds::Topic* ct = p->create_topic("clock", "dynavoid::msg::Clock", dds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* ct = p->create_topic("clock", "dynavoid::msg::Clock", fdds::TOPIC_QOS_DEFAULT);
     clock_r = sub->create_datareader(ct, dynavoid::runtime::reader_qos(dynavoid::runtime::Qos::kClock));
   }
   types::DynamicData* data = types::DynamicDataFactory::get_instance()->create_data(dyn);
-  types::DynamicData* cdata = clock_type ? types::DynamicDataFactory::get_instance()->create_data(clock_type) : nullptr;
-  dds::SampleInfo info;
+  types::DynamicData* cdata = nullptr;
+  if (clock_type) cdata = types::DynamicDataFactory::get_instance()->create_data(clock_type);
+  fdds::SampleInfo info;
   int n = 0, window = 0;
   std::vector<double> lat;
   double window_start = elapsed();
