@@ -106,7 +106,7 @@ class Discovery : public fdds::DomainParticipantListener {
 };
 
 // --- printing dynamic data -------------------------------------------------------
-std::string scalar(types::DynamicData* d, types::MemberId id, types::TypeKind k) {
+std::string scalar_or_throw(types::DynamicData* d, types::MemberId id, types::TypeKind k) {
   char buf[64];
   switch (k) {
     case types::TK_BOOLEAN: return d->get_bool_value(id) ? "true" : "false";
@@ -125,6 +125,15 @@ std::string scalar(types::DynamicData* d, types::MemberId id, types::TypeKind k)
   }
 }
 
+// Fast DDS 2.9's value-returning getters throw a ReturnCode_t on a kind mismatch.
+std::string scalar(types::DynamicData* d, types::MemberId id, types::TypeKind k) {
+  try {
+    return scalar_or_throw(d, id, k);
+  } catch (...) {
+    return "<kind " + std::to_string(static_cast<int>(k)) + "?>";
+  }
+}
+
 void print_data(types::DynamicData* d, const types::DynamicType_ptr& type, const std::string& indent,
                 std::size_t max_items);
 
@@ -135,7 +144,7 @@ void print_collection(types::DynamicData* c, const types::DynamicType_ptr& type,
   if (elem->get_kind() == types::TK_STRUCTURE) {
     std::printf("[%u items]\n", n);
     for (std::uint32_t i = 0; i < n && i < max_items; ++i) {
-      types::DynamicData* e = c->loan_value(c->get_member_id_at_index(i));
+      types::DynamicData* e = c->loan_value(static_cast<types::MemberId>(i));
       if (!e) continue;
       std::printf("%s- \n", indent.c_str());
       print_data(e, elem, indent + "  ", max_items);
@@ -145,7 +154,7 @@ void print_collection(types::DynamicData* c, const types::DynamicType_ptr& type,
   }
   std::printf("[");
   for (std::uint32_t i = 0; i < n && i < max_items; ++i)
-    std::printf("%s%s", i ? ", " : "", scalar(c, c->get_member_id_at_index(i), elem->get_kind()).c_str());
+    std::printf("%s%s", i ? ", " : "", scalar(c, static_cast<types::MemberId>(i), elem->get_kind()).c_str());
   if (n > max_items) std::printf(", ... (%u items)", n);
   std::printf("]\n");
 }
