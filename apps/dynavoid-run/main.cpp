@@ -60,22 +60,6 @@ std::string find_config_dir(const fs::path& exe_dir) {
   return DYNAVOID_SOURCE_CONFIG_DIR;
 }
 
-/// Holds an flock on /tmp/dynavoid-domain-N.lock for the run: parallel runs
-/// (ctest -j, benchmarks) never share a domain.
-int pick_domain(int& lock_fd) {
-  for (int d = 100; d <= 230; ++d) {
-    const std::string path = "/tmp/dynavoid-domain-" + std::to_string(d) + ".lock";
-    const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0666);
-    if (fd < 0) continue;
-    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
-      lock_fd = fd;
-      return d;
-    }
-    close(fd);
-  }
-  return -1;
-}
-
 struct Recorder {
   evaluator::Evaluator eval;
   bool pipeline = true;
@@ -186,8 +170,8 @@ int main(int argc, char** argv) {
     f << scenario_yaml << "\n";
   }
 
-  int lock_fd = -1;
-  if (domain < 0) domain = pick_domain(lock_fd);
+  DomainLease lease;  // parallel runs and tests never share a domain
+  if (domain < 0) domain = lease.domain();
   if (domain < 0) {
     spdlog::error("no free DDS domain in 100-230");
     return 1;
@@ -462,7 +446,6 @@ int main(int argc, char** argv) {
               rec.sim_time, rec.waypoints_reached, total_waypoints, rec.collisions,
               std::isfinite(rec.min_clearance) ? rec.min_clearance : -1.0);
   std::printf("report: %s/report.md  %s/report.json\n", out_dir.c_str(), out_dir.c_str());
-  if (lock_fd >= 0) close(lock_fd);
   if (!failure.empty()) {
     std::fprintf(stderr, "dynavoid-run: %s\n", failure.c_str());
     return 1;

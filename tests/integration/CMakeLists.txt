@@ -1,6 +1,6 @@
-# Multi-process tests: real processes on private DDS domains (one domain id per
-# test, so ctest can run them in parallel). Domain ids: 41 pubsub, 42 sim, 43
-# bridge, 44 camera/egomotion, 45 smoke run, 46-49 reserved.
+# Multi-process tests: real processes on private DDS domains, so ctest can run them
+# in parallel. Fixed ids: 41 pubsub, 46 binaries; every other test case takes a
+# runtime::DomainLease (a free id in 100-230 under a lock file), as dynavoid-run does.
 add_executable(pubsub_probe pubsub_probe.cpp)
 target_link_libraries(pubsub_probe PRIVATE dynavoid_runtime)
 dynavoid_warnings(pubsub_probe)

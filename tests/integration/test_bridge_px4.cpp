@@ -47,7 +47,10 @@ namespace px4 = px4_msgs::msg::dds_;
 
 namespace {
 
-constexpr int kDomain = 43;
+// Each test case runs as its own process (gtest_discover_tests): one lease per
+// process gives every case a domain no parallel test or run is using.
+const dynavoid::runtime::DomainLease kLease;
+const int kDomain = kLease.domain();
 const std::string kBin = DYNAVOID_BIN_DIR "/dynavoid-bridge";
 const std::string kConfig = DYNAVOID_SOURCE_DIR "/config/bridge.yaml";
 

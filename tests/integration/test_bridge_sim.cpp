@@ -35,7 +35,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr int kDomain = 43;
+// Each test case runs as its own process (gtest_discover_tests): one lease per
+// process gives every case a domain no parallel test or run is using.
+const dynavoid::runtime::DomainLease kLease;
+const int kDomain = kLease.domain();
 const std::string kBinDir = DYNAVOID_BIN_DIR;
 const std::string kSrc = DYNAVOID_SOURCE_DIR;
 

@@ -35,7 +35,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr int kDomain = 44;
+// Each test case runs as its own process (gtest_discover_tests): one lease per
+// process gives every case a domain no parallel test or run is using.
+const dynavoid::runtime::DomainLease kLease;
+const int kDomain = kLease.domain();
 constexpr int kW = 424, kH = 240;
 constexpr double kHfov = 85.2, kVfov = 58.0;
 constexpr double kDepth = 3.0;           // m, the box face

@@ -1,9 +1,11 @@
 #include "dynavoid/runtime/process.hpp"
 
 #include <fcntl.h>
+#include <unistd.h>
 #include <signal.h>
 #include <spawn.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
@@ -89,6 +91,24 @@ std::string Process::describe_exit() const {
   if (!exited_) return "running";
   if (code_ >= 128) return std::string("killed by signal ") + strsignal(code_ - 128);
   return "exit " + std::to_string(code_);
+}
+
+DomainLease::DomainLease(int lo, int hi) {
+  for (int d = lo; d <= hi; ++d) {
+    const std::string path = "/tmp/dynavoid-domain-" + std::to_string(d) + ".lock";
+    const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      domain_ = d;
+      fd_ = fd;
+      return;
+    }
+    close(fd);
+  }
+}
+
+DomainLease::~DomainLease() {
+  if (fd_ >= 0) close(fd_);
 }
 
 std::string read_text_file(const std::string& path) {

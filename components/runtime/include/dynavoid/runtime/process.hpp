@@ -47,6 +47,23 @@ class Process {
   double cpu_s_ = 0, max_rss_mb_ = 0;
 };
 
+/// A DDS domain id nobody else on this host is using: holds an flock on
+/// /tmp/dynavoid-domain-N.lock for its lifetime, so parallel runs and tests
+/// (dynavoid-run, ctest -j) never share a domain. domain() is -1 when all of
+/// [lo, hi] are taken.
+class DomainLease {
+ public:
+  explicit DomainLease(int lo = 100, int hi = 230);
+  ~DomainLease();
+  DomainLease(const DomainLease&) = delete;
+  DomainLease& operator=(const DomainLease&) = delete;
+  int domain() const { return domain_; }
+
+ private:
+  int domain_ = -1;
+  int fd_ = -1;
+};
+
 /// Reads a whole file ("" if missing).
 std::string read_text_file(const std::string& path);
 
