@@ -5,6 +5,7 @@
 // repeated) and publishes a primitive at every new obstacle set and at least at
 // `rate_hz` from state updates.
 #include <cmath>
+#include <unordered_map>
 
 #include "Goal.h"
 #include "GoalPubSubTypes.h"
@@ -39,6 +40,11 @@ struct PlannerNodeParams {
   bool replan_from_reference = true;
   double reference_max_position_error = 0.5;    ///< m, beyond: restart from the measured state
   double reference_max_velocity_error = 1.0;    ///< m/s, beyond: restart from the measured state
+  /// A tracked dynamic obstacle republished with exactly the same state in a newer set
+  /// is a held memory (e.g. out of the FOV), not a new measurement: move it on at its
+  /// velocity from the stamp of the set that first carried that state (eq. 10
+  /// prediction from the measurement time instead of the set time).
+  bool extrapolate_held_obstacles = true;
 };
 
 void read_node(ParamReader& r, PlannerNodeParams& p) {
@@ -48,6 +54,7 @@ void read_node(ParamReader& r, PlannerNodeParams& p) {
   r.get("replan_from_reference", p.replan_from_reference);
   r.get("reference_max_position_error", p.reference_max_position_error);
   r.get("reference_max_velocity_error", p.reference_max_velocity_error);
+  r.get("extrapolate_held_obstacles", p.extrapolate_held_obstacles);
   auto m = r.child("mission");
   m.get("waypoints", p.mission);
   m.get("repeat", p.mission_repeat);
@@ -124,6 +131,32 @@ int main(int argc, char** argv) {
     const double status_log_period = params.status_log_period_s;
     std::uint32_t seq = 0;
     msg::MotionPrimitive out;
+    struct HeldTrack {
+      Eigen::Vector3d position, velocity, aabb_min;
+      double since = 0;  ///< stamp of the first set that carried this state
+    };
+    std::unordered_map<std::uint32_t, HeldTrack> held;
+    // Held (repeated) states are moved on at their velocity from their first stamp.
+    auto extrapolate_held = [&](ObstacleSet& s) {
+      std::unordered_map<std::uint32_t, HeldTrack> next;
+      for (Obstacle& o : s.obstacles) {
+        if (o.id == 0 || o.cls != ObstacleClass::kDynamic || o.velocity.squaredNorm() == 0) continue;
+        auto it = held.find(o.id);
+        HeldTrack t{o.position, o.velocity, o.aabb_min, s.stamp};
+        if (it != held.end() && it->second.position == o.position &&
+            it->second.velocity == o.velocity && it->second.aabb_min == o.aabb_min) {
+          t.since = it->second.since;
+          const Eigen::Vector3d d = o.velocity * std::max(0.0, s.stamp - t.since);
+          o.position += d;
+          o.aabb_min += d;
+          o.aabb_max += d;
+          o.track_point += d;
+          ctx.diag().count("held_obstacles_extrapolated");
+        }
+        next.emplace(o.id, t);
+      }
+      held.swap(next);
+    };
 
     Writer<msg::MotionPrimitivePubSubType> traj_w(ctx.participant(), "dynavoid/trajectory", Qos::kCommand);
 
@@ -236,6 +269,7 @@ int main(int argc, char** argv) {
             ctx.diag().count("out_of_order_obstacles");
             return;
           }
+          if (params.extrapolate_held_obstacles) extrapolate_held(s);
           obstacles = std::move(s);
           obstacles_t_gap = m.t_gap();
           have_obstacles = true;
