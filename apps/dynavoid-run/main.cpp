@@ -398,6 +398,7 @@ int main(int argc, char** argv) {
     }
     if (now - last_progress > 1s) {
       last_progress = now;
+      for (auto& p : procs) p->sample_peak_rss();
       char line[256];
       std::snprintf(line, sizeof line,
                     "t=%6.1f s  waypoints %d/%d  collisions %d  min clearance %.2f m  wall %.0f s",

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -63,7 +64,6 @@ int Process::wait(std::chrono::milliseconds timeout) {
       code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       cpu_s_ = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
                1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-      max_rss_mb_ = static_cast<double>(ru.ru_maxrss) / 1024.0;
       return code_;
     }
     if (std::chrono::steady_clock::now() >= end) return -1;
@@ -71,8 +71,18 @@ int Process::wait(std::chrono::milliseconds timeout) {
   }
 }
 
+void Process::sample_peak_rss() {
+  if (pid_ <= 0 || exited_) return;
+  const std::string status = read_text_file("/proc/" + std::to_string(pid_) + "/status");
+  const auto pos = status.find("VmHWM:");
+  if (pos == std::string::npos) return;
+  const double kib = std::strtod(status.c_str() + pos + 6, nullptr);
+  if (kib / 1024.0 > max_rss_mb_) max_rss_mb_ = kib / 1024.0;
+}
+
 int Process::stop(std::chrono::milliseconds grace) {
   if (pid_ <= 0 || exited_) return code_;
+  sample_peak_rss();
   kill(pid_, SIGTERM);
   int c = wait(grace);
   if (c == -1) {

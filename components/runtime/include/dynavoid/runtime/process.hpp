@@ -33,9 +33,14 @@ class Process {
   bool running();
   bool exited() const { return exited_; }
   int exit_code() const { return code_; }
-  /// After exit: CPU seconds (user + system) and peak RSS (MiB) of the child.
+  /// After exit: CPU seconds (user + system) of the child.
   double cpu_s() const { return cpu_s_; }
+  /// Peak RSS (MiB) of the running child's own program: VmHWM from /proc, read by
+  /// sample_peak_rss() and before stop(). (wait4's ru_maxrss cannot be used: a
+  /// posix_spawn child shares the parent's memory until exec, so it reports the
+  /// parent's size.)
   double max_rss_mb() const { return max_rss_mb_; }
+  void sample_peak_rss();
   /// Exit description: "exit 0", "killed by SIGKILL" ...
   std::string describe_exit() const;
 
