@@ -17,11 +17,13 @@ obstacle_range_m: 8.0       # m, obstacles whose box is farther than this are ig
 obstacles_timeout_s: 0.5    # s, now - obstacles stamp beyond this: stale, brake to hover
 state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, brake to hover
 goal_tolerance: 0.3         # m, goal reached (hover) within this distance
-approach_decel: 2.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
+approach_decel: 3.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
 escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside
 z_min: 0.3                  # m, proposals aiming below this altitude within the horizon are rejected
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
+view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
+blind_speed: 1.5            # m/s, |v'_des| cap while blind (e.g. turning after a waypoint) (extension); 0: off
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve
   max_time_s: 0.0005        # s, wall-time limit per solve

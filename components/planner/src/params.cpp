@@ -34,6 +34,8 @@ Validation PlannerParams::validate() const {
           require_non_negative("approach_decel", approach_decel),
           require_positive("escape_speed", escape_speed),
           require_positive("yaw_min_speed", yaw_min_speed),
+          require_non_negative("view_half_angle_deg", view_half_angle_deg),
+          require_non_negative("blind_speed", blind_speed),
       }))
     return v;
   if (eta1 == 0 && eta2 == 0) return Invalid{"eta1", "eta1 and eta2 cannot both be 0"};
@@ -88,6 +90,8 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("z_min", p.z_min);
   r.get("second_level_proposals", p.second_level_proposals);
   r.get("yaw_min_speed", p.yaw_min_speed);
+  r.get("view_half_angle_deg", p.view_half_angle_deg);
+  r.get("blind_speed", p.blind_speed);
 
   runtime::ParamReader s = r.child("solver");
   s.get("max_evaluations", p.solver.max_evaluations);

@@ -1,5 +1,6 @@
 #include "dynavoid/planner/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -180,6 +181,20 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   vin.speed = params_.v_max;
   if (params_.approach_decel > 0)
     vin.speed = std::min(params_.v_max, std::sqrt(2 * params_.approach_decel * d_goal));
+  // Blind-motion cap: do not speed toward where the camera has not looked yet.
+  bool blind = false;
+  if (params_.blind_speed > 0 && params_.view_half_angle_deg > 0) {
+    const Eigen::Vector3d fwd = state.q * Eigen::Vector3d::UnitX();
+    const Eigen::Vector2d dir = (wp.waypoint - start.p).head<2>();
+    if (fwd.head<2>().norm() > 1e-6 && dir.norm() > 1e-6) {
+      const double c = fwd.head<2>().normalized().dot(dir.normalized());
+      const double ang = std::acos(std::clamp(c, -1.0, 1.0));
+      if (ang > params_.view_half_angle_deg * M_PI / 180.0) {
+        blind = true;
+        vin.speed = std::min(vin.speed, params_.blind_speed);
+      }
+    }
+  }
   const VelocityPlanResult vp = velocity_.plan(vin);
   r.v_des_prime = vp.v_des_prime;
   r.obstacles_considered = vp.considered;
@@ -211,6 +226,9 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   const PrimitiveSolution sol = solver_.solve(start, vp.v_des, wp.waypoint);
   r.primitive = sol.primitive;
   r.primitive.yaw = yaw_for(vp.v_des, state);
+  if (blind && vp.v_des.head<2>().norm() < params_.yaw_min_speed &&
+      vp.v_des_prime.head<2>().norm() > 1e-6)  // keep turning toward the motion
+    r.primitive.yaw = std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x());
   r.solver_time_s = sol.t_opt_s;
   r.fallback_used = sol.fallback;
   r.solver_evaluations = sol.evaluations;

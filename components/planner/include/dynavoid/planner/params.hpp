@@ -62,6 +62,11 @@ struct PlannerParams {
   double z_min = 0.3;                  ///< m, lowest altitude a proposal may aim at
   bool second_level_proposals = true;  ///< project a proposal onto the pyramid it violates
   double yaw_min_speed = 0.5;          ///< m/s, below this horizontal |v_des| yaw is held
+  /// Blind-motion cap (extension): while the heading is more than view_half_angle_deg
+  /// (horizontally) away from the direction to w_p, the camera has not looked where the
+  /// vehicle is going, so |v'_des| <= blind_speed until the yaw has turned. 0 disables.
+  double view_half_angle_deg = 42.6;   ///< deg, half the camera's horizontal FOV
+  double blind_speed = 1.5;            ///< m/s, |v'_des| cap outside the view; 0: off
   SolverParams solver;
   FrontEndParams frontend;
 
