@@ -235,15 +235,21 @@ int main(int argc, char** argv) {
         rec.eval.add_timing_ms("perception", m.compute_ms());
         ++rec.obstacle_sets;
       });
+  double last_e2e_obstacles_stamp = 0;
   Reader<msg::MotionPrimitivePubSubType> traj_reader(
       *participant, "dynavoid/trajectory", Qos::kRecord,
       [&](const msg::MotionPrimitive& m, const auto&) {
         rec.eval.add_timing_ms("planner", 1e3 * m.planner_time());
         rec.eval.add_timing_ms("t_opt", 1e3 * m.solver_time());
         const double obs_stamp = convert::from_msg(m.obstacles_stamp());
-        // e2e: trajectory publish time - the stamp of the camera frame it used.
-        if (!oracle && obs_stamp > 0 && m.obstacles_considered() + m.obstacles_dropped() > 0)
+        // e2e: trajectory publish time - the stamp of the camera frame it used, for
+        // the first trajectory computed from each frame (the planner also re-plans
+        // at 50 Hz from state updates with the same obstacles: those measure the
+        // frame's age, not the pipeline's latency).
+        if (!oracle && obs_stamp > last_e2e_obstacles_stamp) {
+          last_e2e_obstacles_stamp = obs_stamp;
           rec.eval.add_e2e_latency_ms(1e3 * (convert::from_msg(m.header().stamp()) - obs_stamp));
+        }
         ++rec.trajectories;
       });
   Reader<msg::PointCloudPubSubType> cloud_reader(
