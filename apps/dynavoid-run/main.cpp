@@ -453,6 +453,10 @@ int main(int argc, char** argv) {
               rec.sim_time, rec.waypoints_reached, total_waypoints, rec.collisions,
               std::isfinite(rec.min_clearance) ? rec.min_clearance : -1.0);
   std::printf("report: %s/report.md  %s/report.json\n", out_dir.c_str(), out_dir.c_str());
+  std::string pictures;
+  for (const auto& e : fs::directory_iterator(out_dir))
+    if (e.path().extension() == ".png") pictures += " " + e.path().string();
+  if (!pictures.empty()) std::printf("pictures:%s\n", pictures.c_str());
   if (!failure.empty()) {
     std::fprintf(stderr, "dynavoid-run: %s\n", failure.c_str());
     return 1;
