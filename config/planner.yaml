@@ -23,7 +23,7 @@ z_min: 0.3                  # m, proposals aiming below this altitude within the
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
-blind_speed: 1.5            # m/s, |v'_des| cap while blind (e.g. turning after a waypoint) (extension); 0: off
+blind_speed: 0.0            # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off, the default: at 1.5 the vehicle orbited a turnaround waypoint in a crossing-20 run
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve
   max_time_s: 0.0005        # s, wall-time limit per solve

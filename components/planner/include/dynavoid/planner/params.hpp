@@ -66,7 +66,7 @@ struct PlannerParams {
   /// (horizontally) away from the direction to w_p, the camera has not looked where the
   /// vehicle is going, so |v'_des| <= blind_speed until the yaw has turned. 0 disables.
   double view_half_angle_deg = 42.6;   ///< deg, half the camera's horizontal FOV
-  double blind_speed = 1.5;            ///< m/s, |v'_des| cap outside the view; 0: off
+  double blind_speed = 0.0;            ///< m/s, |v'_des| cap outside the view; 0: off (default)
   SolverParams solver;
   FrontEndParams frontend;
 
