@@ -333,8 +333,12 @@ TEST(IntegrationCamego, BoxLandsInWorldAtCameraRate) {
   EXPECT_EQ(ego.stop(), 0) << logs();
   msg::Diagnostics d;
   std::uint64_t rejected_intr = 0, rejected_enc = 0, rejected_size = 0, ego_out = 0;
-  const auto t_diag = std::chrono::steady_clock::now() + 3s;
-  while (std::chrono::steady_clock::now() < t_diag) {
+  // Diagnostics come at 1 Hz: wait until the counters have caught up with what we
+  // received (or give up after 8 s, and the expectations below fail).
+  const auto t_diag = std::chrono::steady_clock::now() + 8s;
+  const auto t_min = std::chrono::steady_clock::now() + 2s;
+  while (std::chrono::steady_clock::now() < t_diag &&
+         (std::chrono::steady_clock::now() < t_min || ego_out < static_cast<std::uint64_t>(received))) {
     while (diags.take(d)) {
       if (d.node() == "dynavoid-camera") {
         rejected_intr = std::max(rejected_intr, counter(d, "rejected_bad_intrinsics"));

@@ -134,6 +134,9 @@ int NodeContext::run() {
   loop_->run();
   sd_notify_state("STOPPING=1");
   publish_diagnostics();  // final counters
+  // The process usually exits right after: give reliable readers (dynavoid-run,
+  // tests) the chance to acknowledge the final sample before the writer goes.
+  impl_->diag_writer->get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
   spdlog::info("{}: stopped", name_);
   return 0;
 }
