@@ -9,8 +9,6 @@
 // Exit 0: the run reached its end (mission flown, or the scenario's duration
 // elapsed: report.json "completed" says which). Exit 1: a process died, the sim
 // stalled, or the run could not start. Exit 2: bad usage or a bad scenario.
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -19,7 +17,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <set>
 #include <thread>
 
 #include "Clock.h"
@@ -92,10 +89,10 @@ evaluator::GroundTruthFrame to_gt(const msg::GroundTruth& m) {
     o.id = m.id()[i];
     o.is_dynamic = m.moving()[i];
     o.in_fov_visible = m.in_fov()[i];
-    o.centroid = {m.centroid()[3 * i], m.centroid()[3 * i + 1], m.centroid()[3 * i + 2]};
-    o.velocity = {m.velocity_obs()[3 * i], m.velocity_obs()[3 * i + 1], m.velocity_obs()[3 * i + 2]};
-    o.aabb_min = {m.aabb_min()[3 * i], m.aabb_min()[3 * i + 1], m.aabb_min()[3 * i + 2]};
-    o.aabb_max = {m.aabb_max()[3 * i], m.aabb_max()[3 * i + 1], m.aabb_max()[3 * i + 2]};
+    o.centroid = convert::at3(m.centroid(), i);
+    o.velocity = convert::at3(m.velocity_obs(), i);
+    o.aabb_min = convert::at3(m.aabb_min(), i);
+    o.aabb_max = convert::at3(m.aabb_max(), i);
   }
   return f;
 }

@@ -150,12 +150,6 @@ void to_msg(const sim::px4::VehicleCommandAck& a, px4m::VehicleCommandAck_& m) {
   m.from_external(a.from_external);
 }
 
-void push3(std::vector<float>& s, const Eigen::Vector3d& v) {
-  s.push_back(static_cast<float>(v.x()));
-  s.push_back(static_cast<float>(v.y()));
-  s.push_back(static_cast<float>(v.z()));
-}
-
 void to_msg(const sim::GroundTruth& g, std::uint32_t waypoints_reached, msg::GroundTruth& m) {
   convert::to_msg(g.stamp, m.header().stamp());
   m.header().frame_id("E");
@@ -180,10 +174,10 @@ void to_msg(const sim::GroundTruth& g, std::uint32_t waypoints_reached, msg::Gro
     m.id().push_back(o.id);
     m.shape().push_back(static_cast<std::uint8_t>(o.shape));
     m.moving().push_back(o.dynamic);
-    push3(m.centroid(), o.centroid);
-    push3(m.velocity_obs(), o.velocity);
-    push3(m.aabb_min(), o.aabb_min);
-    push3(m.aabb_max(), o.aabb_max);
+    convert::push3(m.centroid(), o.centroid);
+    convert::push3(m.velocity_obs(), o.velocity);
+    convert::push3(m.aabb_min(), o.aabb_min);
+    convert::push3(m.aabb_max(), o.aabb_max);
     m.in_fov().push_back(o.visible);
     m.visible_pixels().push_back(o.visible_pixels);
   }

@@ -15,15 +15,17 @@ void set3(Arr& a, const Eigen::Vector3d& v) {
   a[1] = v.y();
   a[2] = v.z();
 }
+}  // namespace
+
 void push3(std::vector<float>& s, const Eigen::Vector3d& v) {
   s.push_back(static_cast<float>(v.x()));
   s.push_back(static_cast<float>(v.y()));
   s.push_back(static_cast<float>(v.z()));
 }
+
 Eigen::Vector3d at3(const std::vector<float>& s, std::size_t i) {
   return {s[3 * i], s[3 * i + 1], s[3 * i + 2]};
 }
-}  // namespace
 
 void to_msg(TimeS t, msg::Time& m) {
   double sec = std::floor(t);

@@ -30,6 +30,10 @@ bool from_msg(const msg::ObstacleArray& m, ObstacleSet& out);
 void to_msg(const MotionPrimitive& p, msg::MotionPrimitive& m);
 MotionPrimitive from_msg(const msg::MotionPrimitive& m);
 
+// --- flat 3-vector sequences (obstacle i is elements 3i..3i+2) ---------------
+void push3(std::vector<float>& s, const Eigen::Vector3d& v);
+Eigen::Vector3d at3(const std::vector<float>& s, std::size_t i);
+
 // --- clouds -----------------------------------------------------------------
 inline std::uint32_t pack_rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   return (std::uint32_t(r) << 16) | (std::uint32_t(g) << 8) | std::uint32_t(b);
