@@ -5,7 +5,6 @@
 // repeated) and publishes a primitive at every new obstacle set and at least at
 // `rate_hz` from state updates.
 #include <cmath>
-#include <unordered_map>
 
 #include "Goal.h"
 #include "GoalPubSubTypes.h"
@@ -16,61 +15,13 @@
 #include "VehicleState.h"
 #include "VehicleStatePubSubTypes.h"
 #include "dynavoid/common/convert.hpp"
-#include "dynavoid/planner/planner.hpp"
+#include "dynavoid/planner/session.hpp"
 #include "dynavoid/runtime/node.hpp"
 
 using namespace dynavoid;
 using namespace dynavoid::runtime;
 
 namespace {
-
-struct PlannerNodeParams {
-  planner::PlannerParams core;
-  double rate_hz = 50;                          ///< minimum publish rate from state updates
-  std::vector<std::array<double, 3>> mission;   ///< used until a dynavoid/goal arrives
-  int mission_repeat = 1;
-  double mission_tolerance = 0.3;               ///< m
-  double status_log_period_s = 1.0;             ///< s between status lines in the log; 0 = every step
-  /// Re-plan from the previous primitive's state at the state stamp (the reference
-  /// the flight controller is tracking) instead of the measured state, while the
-  /// two agree within the limits below. Re-planning from the measured state every
-  /// 20-30 ms makes each new primitive start where the vehicle already is, so the
-  /// controller's feedback terms vanish and only the acceleration feed-forward
-  /// moves it: decelerations then lag by seconds.
-  bool replan_from_reference = true;
-  double reference_max_position_error = 0.5;    ///< m, beyond: restart from the measured state
-  double reference_max_velocity_error = 1.0;    ///< m/s, beyond: restart from the measured state
-  /// A tracked dynamic obstacle republished with exactly the same state in a newer set
-  /// is a held memory (e.g. out of the FOV), not a new measurement: move it on at its
-  /// velocity from the stamp of the set that first carried that state (eq. 10
-  /// prediction from the measurement time instead of the set time).
-  bool extrapolate_held_obstacles = true;
-};
-
-void read_node(ParamReader& r, PlannerNodeParams& p) {
-  planner::read(r, p.core);
-  r.get("rate_hz", p.rate_hz);
-  r.get("status_log_period_s", p.status_log_period_s);
-  r.get("replan_from_reference", p.replan_from_reference);
-  r.get("reference_max_position_error", p.reference_max_position_error);
-  r.get("reference_max_velocity_error", p.reference_max_velocity_error);
-  r.get("extrapolate_held_obstacles", p.extrapolate_held_obstacles);
-  auto m = r.child("mission");
-  m.get("waypoints", p.mission);
-  m.get("repeat", p.mission_repeat);
-  m.get("tolerance", p.mission_tolerance);
-  m.finish();
-}
-
-Validation validate_node(const PlannerNodeParams& p) {
-  if (auto v = p.core.validate()) return v;
-  return first_invalid({require_positive("rate_hz", p.rate_hz),
-                        require_positive("reference_max_position_error", p.reference_max_position_error),
-                        require_positive("reference_max_velocity_error", p.reference_max_velocity_error),
-                        require_positive("mission.tolerance", p.mission_tolerance),
-                        p.mission_repeat < 1 ? Validation(Invalid{"mission.repeat", "must be >= 1"})
-                                             : std::nullopt});
-}
 
 std::uint8_t status_code(planner::PlanStatus s) {
   using S = planner::PlanStatus;
@@ -96,99 +47,53 @@ int main(int argc, char** argv) {
   add_common_options(app, o);
   if (int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   return run_node("dynavoid-planner", o, [&](NodeContext& ctx) -> int {
-    const auto params = load_params<PlannerNodeParams>(o, read_node, validate_node);
-    planner::Planner planner(params.core);
+    const auto params = load_params<planner::SessionParams>(
+        o, [](ParamReader& r, planner::SessionParams& p) { planner::read(r, p); },
+        [](const planner::SessionParams& p) { return p.validate(); });
+    planner::Session session(params);
     spdlog::info("mode {}, v_max {} m/s, a_max {} m/s^2, j_max {} m/s^3", params.core.mode,
                  params.core.v_max, params.core.a_max, params.core.j_max);
-
-    // Mission state.
-    std::vector<Eigen::Vector3d> waypoints;
-    double tolerance = params.mission_tolerance;
-    std::size_t current = 0;
-    auto set_mission = [&](const std::vector<Eigen::Vector3d>& w, int repeat, double tol) {
-      waypoints.clear();
-      for (int r = 0; r < repeat; ++r) waypoints.insert(waypoints.end(), w.begin(), w.end());
-      tolerance = tol;
-      current = 0;
-      planner.reset();
-      spdlog::info("mission: {} waypoints (x{}), tolerance {} m", w.size(), repeat, tol);
+    auto log_mission = [&](std::size_t n, int repeat, double tol) {
+      spdlog::info("mission: {} waypoints (x{}), tolerance {} m", n, repeat, tol);
     };
-    {
-      std::vector<Eigen::Vector3d> w;
-      for (const auto& a : params.mission) w.emplace_back(a[0], a[1], a[2]);
-      if (!w.empty()) set_mission(w, params.mission_repeat, params.mission_tolerance);
-    }
+    if (!params.mission.empty()) log_mission(params.mission.size(), params.mission_repeat, params.mission_tolerance);
 
-    std::optional<VehicleState> state;
-    ObstacleSet obstacles;
-    bool have_obstacles = false;
     double obstacles_t_gap = std::nan("");
-    double last_publish = -1;
-    double t_pl = 0;
     double last_status_log = -1e9;
-    MotionPrimitive reference;
-    bool have_reference = false;
     const double status_log_period = params.status_log_period_s;
     std::uint32_t seq = 0;
     msg::MotionPrimitive out;
-    struct HeldTrack {
-      Eigen::Vector3d position, velocity, aabb_min;
-      double since = 0;  ///< stamp of the first set that carried this state
-    };
-    std::unordered_map<std::uint32_t, HeldTrack> held;
-    // Held (repeated) states are moved on at their velocity from their first stamp.
-    auto extrapolate_held = [&](ObstacleSet& s) {
-      std::unordered_map<std::uint32_t, HeldTrack> next;
-      for (Obstacle& o : s.obstacles) {
-        if (o.id == 0 || o.cls != ObstacleClass::kDynamic || o.velocity.squaredNorm() == 0) continue;
-        auto it = held.find(o.id);
-        HeldTrack t{o.position, o.velocity, o.aabb_min, s.stamp};
-        if (it != held.end() && it->second.position == o.position &&
-            it->second.velocity == o.velocity && it->second.aabb_min == o.aabb_min) {
-          t.since = it->second.since;
-          const Eigen::Vector3d d = o.velocity * std::max(0.0, s.stamp - t.since);
-          o.position += d;
-          o.aabb_min += d;
-          o.aabb_max += d;
-          o.track_point += d;
-          ctx.diag().count("held_obstacles_extrapolated");
-        }
-        next.emplace(o.id, t);
-      }
-      held.swap(next);
+    planner::SessionCounters reported;  // counters already passed to diagnostics
+    auto report_counters = [&] {
+      const auto& c = session.counters();
+      auto add = [&](const char* name, std::uint64_t now_v, std::uint64_t& was) {
+        if (now_v > was) ctx.diag().count(name, now_v - was);
+        was = now_v;
+      };
+      add("held_obstacles_extrapolated", c.held_obstacles_extrapolated, reported.held_obstacles_extrapolated);
+      add("reference_resets", c.reference_resets, reported.reference_resets);
+      add("waypoints_reached", c.waypoints_reached, reported.waypoints_reached);
+      add("invalid_state", c.invalid_state, reported.invalid_state);
+      add("out_of_order_state", c.out_of_order_state, reported.out_of_order_state);
+      add("invalid_obstacles", c.invalid_obstacles, reported.invalid_obstacles);
+      add("out_of_order_obstacles", c.out_of_order_obstacles, reported.out_of_order_obstacles);
     };
 
     Writer<msg::MotionPrimitivePubSubType> traj_w(ctx.participant(), "dynavoid/trajectory", Qos::kCommand);
 
     auto plan = [&] {
-      if (!state || waypoints.empty() || !have_obstacles) return;
       const double now = ctx.clock().now_s();
-      // Advance the mission on the estimated position (the sim judges it on the truth).
-      while (current + 1 < waypoints.size() && (state->p - waypoints[current]).norm() <= tolerance) {
-        ++current;
-        ctx.diag().count("waypoints_reached");
-        spdlog::info("waypoint reached; next {}/{}: ({:.1f}, {:.1f}, {:.1f})", current + 1,
-                     waypoints.size(), waypoints[current].x(), waypoints[current].y(),
-                     waypoints[current].z());
+      const auto step = session.plan(now);
+      if (!step) return;
+      const planner::PlanResult& res = step->result;
+      const auto& state = session.state();
+      const auto& obstacles = session.obstacles();
+      if (step->waypoints_reached > 0) {
+        const auto& w = session.waypoints()[step->current_waypoint];
+        spdlog::info("waypoint reached; next {}/{}: ({:.1f}, {:.1f}, {:.1f})", step->current_waypoint + 1,
+                     session.waypoints().size(), w.x(), w.y(), w.z());
       }
-      // Re-plan from the reference when it agrees with the measured state: the core
-      // samples it at the new primitive's t0 (jerk included); the measured state is
-      // used for the checks (goal, staleness) and the heading.
-      bool use_reference = false;
-      if (params.replan_from_reference && have_reference) {
-        const KinematicState ref = sample(reference, state->stamp);
-        if ((ref.p - state->p).norm() <= params.reference_max_position_error &&
-            (ref.v - state->v).norm() <= params.reference_max_velocity_error) {
-          use_reference = true;
-        } else {
-          ctx.diag().count("reference_resets");
-        }
-      }
-      const auto res = planner.step(*state, obstacles, waypoints[current], now, t_pl,
-                                    use_reference ? &reference : nullptr);
-      reference = res.primitive;
-      have_reference = true;
-      t_pl = res.step_time_s;
+      report_counters();
       ctx.diag().record_ms("step", 1e3 * res.step_time_s);
       ctx.diag().record_ms("t_opt", 1e3 * res.solver_time_s);
       if (res.fallback_used) ctx.diag().count("solver_fallbacks");
@@ -238,23 +143,14 @@ int main(int argc, char** argv) {
       convert::to_msg(state->stamp, out.state_stamp());
       convert::to_msg(obstacles.stamp, out.obstacles_stamp());
       traj_w.write(out);
-      last_publish = now;
     };
 
     Reader<msg::VehicleStatePubSubType> state_r(
         ctx.participant(), "dynavoid/vehicle_state", Qos::kState,
         [&](const msg::VehicleState& m, const auto&) {
-          VehicleState s = convert::from_msg(m);
-          if (!s.p.allFinite() || !s.v.allFinite()) {
-            ctx.diag().count("invalid_state");
+          if (session.on_state(convert::from_msg(m)) == planner::InputStatus::kInvalid)
             DYNAVOID_WARN_THROTTLED(ctx.throttle(), "badstate", "non-finite vehicle state skipped");
-            return;
-          }
-          if (state && s.stamp < state->stamp) {
-            ctx.diag().count("out_of_order_state");
-            return;
-          }
-          state = s;
+          report_counters();
         });
     Reader<msg::ObstacleArrayPubSubType> obstacles_r(
         ctx.participant(), "dynavoid/obstacles", Qos::kCommand,
@@ -265,14 +161,11 @@ int main(int argc, char** argv) {
             DYNAVOID_WARN_THROTTLED(ctx.throttle(), "badobs", "malformed obstacle array skipped");
             return;
           }
-          if (have_obstacles && s.stamp < obstacles.stamp) {
-            ctx.diag().count("out_of_order_obstacles");
+          if (session.on_obstacles(std::move(s)) != planner::InputStatus::kAccepted) {
+            report_counters();
             return;
           }
-          if (params.extrapolate_held_obstacles) extrapolate_held(s);
-          obstacles = std::move(s);
           obstacles_t_gap = m.t_gap();
-          have_obstacles = true;
           plan();  // at every new obstacle set
         });
     Reader<msg::GoalPubSubType> goal_r(
@@ -285,8 +178,10 @@ int main(int argc, char** argv) {
           std::vector<Eigen::Vector3d> w;
           for (std::size_t i = 0; i < g.waypoints().size(); i += 3)
             w.emplace_back(g.waypoints()[i], g.waypoints()[i + 1], g.waypoints()[i + 2]);
-          set_mission(w, std::max<int>(1, static_cast<int>(g.repeat())),
-                      g.tolerance() > 0 ? g.tolerance() : params.mission_tolerance);
+          const int repeat = std::max<int>(1, static_cast<int>(g.repeat()));
+          const double tol = g.tolerance() > 0 ? g.tolerance() : params.mission_tolerance;
+          session.set_mission(w, repeat, tol);
+          log_mission(w.size(), repeat, tol);
         });
     ctx.loop().add(state_r);
     ctx.loop().add(obstacles_r);
@@ -294,7 +189,7 @@ int main(int argc, char** argv) {
     const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(1.0 / params.rate_hz));
     ctx.loop().every(period, [&] {
-      if (ctx.clock().now_s() - last_publish >= 0.9 / params.rate_hz) plan();
+      if (session.due(ctx.clock().now_s())) plan();
     });
     return ctx.run();
   });

@@ -7,7 +7,8 @@ add_library(dynavoid_planner_core
   src/velocity_planner.cpp
   src/primitive_solver.cpp
   src/waypoint_front_end.cpp
-  src/planner.cpp)
+  src/planner.cpp
+  src/session.cpp)
 target_include_directories(dynavoid_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dynavoid_planner_core
   PUBLIC dynavoid_common dynavoid_config

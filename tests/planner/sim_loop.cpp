@@ -1,0 +1,314 @@
+// planner_sim_loop: the planner test of the paper (section 5.2.2) flown in one process,
+// faster than real time, with the same cores the DDS processes run: dynavoid_sim_core
+// (world, PX4-like vehicle and commander, oracle obstacles limited to the camera FOV),
+// dynavoid_bridge_core (odometry -> VehicleState, OffboardStateMachine with auto_arm,
+// setpoint sampling at now + t_ct) and planner::Session (the dynavoid-planner node's
+// logic). Message passing is immediate; rates are the configured ones (oracle at the
+// camera rate, odometry, bridge ticks, planner timer). Obstacles always come from the
+// oracle, whatever the scenario's `perception` says. Used to sweep planner parameters
+// in seconds instead of minutes; `dynavoid-run` remains the measurement of record.
+//
+//   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
+//
+// C is sim, bridge, planner or scenario (as dynavoid-run --set). Prints one summary line
+// (key=value) and, with --trace, one line per collision with the planner's view.
+// Exit 0: the mission completed without collision; 1: otherwise; 2: bad input.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "dynavoid/bridge/odometry.hpp"
+#include "dynavoid/bridge/offboard.hpp"
+#include "dynavoid/bridge/params.hpp"
+#include "dynavoid/evaluator/flight_metrics.hpp"
+#include "dynavoid/planner/session.hpp"
+#include "dynavoid/runtime/config.hpp"
+#include "dynavoid/sim/params.hpp"
+#include "dynavoid/sim/scenario.hpp"
+#include "dynavoid/sim/simulator.hpp"
+
+using namespace dynavoid;
+
+namespace {
+
+// The sim's and the bridge's PX4 mirrors are separate structs with the same fields.
+bridge::Px4Odometry to_bridge(const sim::px4::VehicleOdometry& o) {
+  bridge::Px4Odometry b;
+  b.timestamp = o.timestamp;
+  b.timestamp_sample = o.timestamp_sample;
+  b.pose_frame = o.pose_frame;
+  b.position = o.position;
+  b.q = o.q;
+  b.velocity_frame = o.velocity_frame;
+  b.velocity = o.velocity;
+  b.angular_velocity = o.angular_velocity;
+  b.reset_counter = o.reset_counter;
+  return b;
+}
+bridge::Px4CommandAck to_bridge(const sim::px4::VehicleCommandAck& a) {
+  bridge::Px4CommandAck b;
+  b.timestamp = a.timestamp;
+  b.command = a.command;
+  b.result = a.result;
+  b.result_param1 = a.result_param1;
+  b.result_param2 = a.result_param2;
+  return b;
+}
+sim::px4::TrajectorySetpoint to_sim(const bridge::Px4TrajectorySetpoint& s) {
+  sim::px4::TrajectorySetpoint o;
+  o.timestamp = s.timestamp;
+  o.position = s.position;
+  o.velocity = s.velocity;
+  o.acceleration = s.acceleration;
+  o.jerk = s.jerk;
+  o.yaw = s.yaw;
+  o.yawspeed = s.yawspeed;
+  return o;
+}
+sim::px4::OffboardControlMode to_sim(const bridge::Px4OffboardControlMode& m) {
+  sim::px4::OffboardControlMode o;
+  o.timestamp = m.timestamp;
+  o.position = m.position;
+  o.velocity = m.velocity;
+  o.acceleration = m.acceleration;
+  o.attitude = m.attitude;
+  o.body_rate = m.body_rate;
+  o.thrust_and_torque = m.thrust_and_torque;
+  o.direct_actuator = m.direct_actuator;
+  return o;
+}
+sim::px4::VehicleCommand to_sim(const bridge::Px4VehicleCommand& c) {
+  sim::px4::VehicleCommand o;
+  o.timestamp = c.timestamp;
+  o.param1 = c.param1;
+  o.param2 = c.param2;
+  o.param3 = c.param3;
+  o.param4 = c.param4;
+  o.param5 = c.param5;
+  o.param6 = c.param6;
+  o.param7 = c.param7;
+  o.command = c.command;
+  o.target_system = c.target_system;
+  o.target_component = c.target_component;
+  o.source_system = c.source_system;
+  o.source_component = c.source_component;
+  o.confirmation = c.confirmation;
+  o.from_external = c.from_external;
+  return o;
+}
+
+YAML::Node load_yaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw runtime::ConfigError(path, "", e.what());
+  }
+}
+
+struct Options {
+  std::string scenario, config_dir = DYNAVOID_CONFIG_DIR;
+  std::map<std::string, std::vector<std::string>> sets;  // component -> key=value
+  bool trace = false;
+};
+
+int usage(const char* why) {
+  std::fprintf(stderr, "planner_sim_loop: %s\nusage: planner_sim_loop SCENARIO.yaml [--config-dir DIR] "
+                       "[--set C.key=value]... [--trace]\n", why);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config-dir" && i + 1 < argc) {
+      opt.config_dir = argv[++i];
+    } else if (a == "--set" && i + 1 < argc) {
+      const std::string s = argv[++i];
+      const auto dot = s.find('.');
+      if (dot == std::string::npos || s.find('=') == std::string::npos || s.find('=') < dot)
+        return usage(("--set needs C.key=value: " + s).c_str());
+      opt.sets[s.substr(0, dot)].push_back(s.substr(dot + 1));
+    } else if (a == "--trace") {
+      opt.trace = true;
+    } else if (!a.empty() && a[0] != '-' && opt.scenario.empty()) {
+      opt.scenario = a;
+    } else {
+      return usage(("unexpected argument " + a).c_str());
+    }
+  }
+  if (opt.scenario.empty()) return usage("no scenario");
+  for (const auto& [c, v] : opt.sets)
+    if (c != "sim" && c != "bridge" && c != "planner" && c != "scenario")
+      return usage(("--set component must be sim, bridge, planner or scenario: " + c).c_str());
+
+  sim::Scenario scenario;
+  sim::SimParams sim_params;
+  bridge::BridgeParams bridge_params;
+  planner::SessionParams planner_params;
+  try {
+    auto load = [&](const std::string& comp, const std::string& path) {
+      YAML::Node n = load_yaml(path);
+      for (const auto& s : opt.sets[comp]) runtime::apply_override(n, s);
+      return n;
+    };
+    {
+      YAML::Node n = load("scenario", opt.scenario);
+      std::stringstream ss;
+      ss << n;
+      scenario = sim::load_scenario_from_string(ss.str(), opt.scenario);
+    }
+    {
+      const std::string f = opt.config_dir + "/sim.yaml";
+      runtime::ParamReader r(load("sim", f), f);
+      sim::read(r, sim_params);  // node keys (rates, namespace) are not the core's
+      if (auto v = sim_params.validate()) throw runtime::ConfigError(f, v->key, v->reason);
+    }
+    {
+      const std::string f = opt.config_dir + "/bridge.yaml";
+      runtime::ParamReader r(load("bridge", f), f);
+      bridge::read(r, bridge_params);
+      bridge_params.auto_arm = true;
+      if (auto v = bridge_params.validate()) throw runtime::ConfigError(f, v->key, v->reason);
+    }
+    {
+      const std::string f = opt.config_dir + "/planner.yaml";
+      runtime::ParamReader r(load("planner", f), f);
+      planner::read(r, planner_params);
+      r.finish();
+      planner_params.core.r_uav = scenario.vehicle_radius;
+      if (auto v = planner_params.validate()) throw runtime::ConfigError(f, v->key, v->reason);
+    }
+  } catch (const runtime::ConfigError& e) {
+    std::fprintf(stderr, "planner_sim_loop: %s\n", e.what());
+    return 2;
+  }
+  sim::Simulator simulator(scenario, sim_params);
+  simulator.set_render_enabled(false);
+  bridge::OffboardStateMachine offboard(bridge_params);
+  planner::Session session(planner_params);
+  std::vector<Eigen::Vector3d> mission;
+  for (const auto& w : scenario.mission_waypoints) mission.emplace_back(w[0], w[1], w[2]);
+  session.set_mission(mission, scenario.mission_repeat, scenario.mission_tolerance);
+
+  const double bridge_dt = 0.5 / std::max(bridge_params.setpoint_rate_hz, bridge_params.offboard_rate_hz);
+  double next_bridge = 0, next_timer = 0;
+  std::optional<sim::px4::VehicleLocalPosition> last_lp;
+  std::vector<bridge::Px4CommandAck> acks;
+  MotionPrimitive traj;
+  bool have_traj = false, new_traj = false;
+  std::optional<VehicleState> new_state;
+  std::optional<bridge::Px4Status> new_status;
+  evaluator::FlightMetrics flight;
+  std::vector<evaluator::WaypointEvent> reached;
+  std::size_t judged = 0;  // next waypoint index judged on the truth
+  const std::size_t n_wp = mission.size() * static_cast<std::size_t>(scenario.mission_repeat);
+  std::size_t last_collisions = 0;
+  double t_first = -1, max_speed = 0;
+  std::uint64_t steps = 0, unsafe = 0, no_safe = 0, fallbacks = 0;
+  planner::PlanResult last_plan;
+
+  auto plan = [&](TimeS now) {
+    if (auto step = session.plan(now)) {
+      traj = step->result.primitive;
+      have_traj = new_traj = true;
+      ++steps;
+      unsafe += step->result.safe ? 0 : 1;
+      no_safe += step->result.status == planner::PlanStatus::kNoSafeVelocity;
+      fallbacks += step->result.fallback_used;
+      last_plan = step->result;
+    }
+  };
+
+  while (!simulator.finished() && judged < n_wp) {
+    const sim::StepOutputs out = simulator.step();
+    const TimeS now = simulator.now();
+    if (out.local_position) last_lp = out.local_position;
+    if (out.status) {
+      bridge::Px4Status s;
+      s.timestamp = out.status->timestamp;
+      s.arming_state = out.status->arming_state;
+      s.nav_state = out.status->nav_state;
+      new_status = s;
+    }
+    if (out.odometry) {
+      bridge::Px4LocalAcceleration acc;
+      const bridge::Px4LocalAcceleration* accp = nullptr;
+      if (last_lp && bridge_params.use_local_position_accel) {
+        acc.timestamp_sample = last_lp->timestamp_sample;
+        acc.a = {last_lp->ax, last_lp->ay, last_lp->az};
+        accp = &acc;
+      }
+      const auto r = bridge::to_vehicle_state(to_bridge(*out.odometry), accp, 0.0, bridge_params.accel_max_age_s);
+      if (r.ok()) {
+        new_state = r.state;
+        session.on_state(r.state);
+      }
+    }
+    if (out.frame) {
+      session.on_obstacles(simulator.oracle());
+      plan(now);
+    }
+    if (now >= next_timer) {
+      next_timer = now + 1.0 / planner_params.rate_hz;
+      if (session.due(now)) plan(now);
+    }
+    if (now >= next_bridge) {
+      next_bridge = now + bridge_dt;
+      bridge::OffboardInputs in;
+      in.odometry = new_state ? &*new_state : nullptr;
+      in.trajectory = new_traj ? &traj : nullptr;
+      in.status = new_status ? &*new_status : nullptr;
+      in.acks = acks;
+      const auto& o = offboard.update(now, in);
+      new_state.reset();
+      new_status.reset();
+      new_traj = false;
+      acks.clear();
+      if (o.publish_heartbeat) simulator.on_offboard_control_mode(to_sim(o.heartbeat));
+      if (o.publish_setpoint) simulator.on_trajectory_setpoint(to_sim(o.setpoint));
+      if (o.publish_command)
+        if (auto ack = simulator.on_vehicle_command(to_sim(o.command))) acks.push_back(to_bridge(*ack));
+    }
+    // Judge on the truth, as the sim node does.
+    const VehicleState truth = simulator.true_state();
+    if (have_traj) {
+      if (t_first < 0) t_first = now;
+      flight.add_sample({now, truth.p, truth.v, truth.a});
+      max_speed = std::max(max_speed, truth.v.norm());
+    }
+    if (judged < n_wp && (truth.p - mission[judged % mission.size()]).norm() <= scenario.mission_tolerance)
+      reached.push_back({now, static_cast<std::uint32_t>(judged++)});
+    if (opt.trace && simulator.collisions().size() > last_collisions) {
+      const auto& c = simulator.collisions().back();
+      const auto& P = session.planner().prepared_obstacles();
+      std::printf("collision t=%.2f id=%u p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "
+                  "considered=%d dropped=%d prepared=%zu\n",
+                  c.t, c.obstacle_id, truth.p.x(), truth.p.y(), truth.p.z(), truth.v.x(), truth.v.y(),
+                  truth.v.z(), planner::to_string(last_plan.status), last_plan.v_des.x(), last_plan.v_des.y(),
+                  last_plan.v_des.z(), last_plan.obstacles_considered, last_plan.obstacles_dropped, P.size());
+    }
+    last_collisions = simulator.collisions().size();
+  }
+  const auto fs = flight.compute(t_first, reached.empty() ? std::nullopt : std::optional<TimeS>(reached.back().t), reached);
+  const bool completed = judged >= n_wp;
+  std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
+              "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
+              "fallbacks=%llu\n",
+              scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
+              simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
+              fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
+              static_cast<unsigned long long>(unsafe), static_cast<unsigned long long>(no_safe),
+              static_cast<unsigned long long>(fallbacks));
+  return completed && simulator.collisions().empty() ? 0 : 1;
+}
