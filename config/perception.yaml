@@ -13,16 +13,32 @@ alpha: 0.5                # shrink factor of the cluster's image AABB: the middl
 d_t: 0.2                  # s, interval of the track-point displacement (velocity) (Table 2)
 v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
 s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)
-dynamic_confirm: 2        # consecutive dynamic classifications before a track is dynamic
+dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
+dynamic_release: 3        # consecutive static classifications that make a dynamic track static
+                          # again (then S_c applies); 0: dynamic while tracked
 use_feature_vector: true  # match by feature distance (eq. 1) inside the d_m gate; false: nearest
 use_track_point: true     # velocity from the track point; false: from the cluster mean
+track_point_bearing: cluster  # track point: depth = mean camera z of the n_c closest points of
+                          # the middle part; bearing from: closest (their centre, the paper),
+                          # middle (middle part's centroid), cluster (overlap points' centroid)
+max_count_change: 0.15    # pairs whose cluster sizes differ by more than this share give no
+                          # velocity observation (merge/split/occlusion); 0: off
+gate_last_observation: true   # matching gate d_m also around the last observed position
+coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
+                          # before it is deleted ahead of t_kf; 0: coast for t_kf (paper)
+coast_clear_depth_margin: 0.5  # m, "nothing there": no return nearer than its depth + this
+position_vertical_from_aabb: true   # observed position height = AABB mid-height (false: mean)
+occlusion_completion: 0.35 # observed position moved back along its ray by this x half the
+                          # cluster's horizontal extent (hidden back); 0: the mean (paper)
 use_fov_overlap: true     # displacement only from points seen by both views (now and ~d_t ago)
 min_overlap_fraction: 0.5 # share of a cluster inside the FOV overlap for a velocity sample
 max_tracks: 128           # bound on live tracks; clusters beyond are reported untracked (id 0)
 kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px py pz vx vy vz]
-  q_diag: [0.001, 0.001, 0.001, 0.02, 0.02, 0.02]  # process noise per filter step, m^2, (m/s)^2
-  r_diag: [0.01, 0.01, 0.01, 0.04, 0.04, 0.04]     # observation noise, m^2, (m/s)^2
-  p0_diag: [0.01, 0.01, 0.01, 1.0, 1.0, 1.0]       # initial covariance of a new track
+  q_diag: [0.001, 0.001, 0.001, 0.0005, 0.0005, 0.0001]  # process noise per filter step, m^2, (m/s)^2
+  r_diag: [0.005, 0.005, 0.005, 0.04, 0.04, 0.2]     # observation noise, m^2, (m/s)^2 (vz: gait)
+  p0_diag: [0.01, 0.01, 0.01, 1.0, 1.0, 0.01]      # initial covariance of a new track
+  maneuver_nis: 16.0      # velocity innovation gate (NIS, 3 dof) beyond which P is reset to p0; 0: off
+  maneuver_min_window: 0.066  # s, after a manoeuvre: velocity from samples since it, this old at least
 feature:                  # normalisation of the feature vector (eq. 1) to 0-1
   max_points: 2000        # point count / max_points
   max_variance: 1.0       # m^2, position variance per axis / max_variance

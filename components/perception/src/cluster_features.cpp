@@ -20,6 +20,7 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
                                       const std::vector<Eigen::Vector3f>& cam,
                                       const std::vector<std::uint8_t>& overlap,
                                       const std::uint32_t* idx, std::size_t count,
+                                      const Eigen::Vector3d& camera_centre,
                                       ClusterObservation& out) {
   out = ClusterObservation{};
   out.point_count = static_cast<std::uint32_t>(count);
@@ -55,11 +56,13 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
   // Pass 2: variances, and the image-plane AABB (normalised coordinates x/z, y/z).
   Eigen::Vector3d var = Eigen::Vector3d::Zero(), cvar = Eigen::Vector3d::Zero();
   float ulo = std::numeric_limits<float>::infinity(), uhi = -ulo, vlo = ulo, vhi = -ulo;
+  double zsum = 0;
   for (std::size_t k = 0; k < count; ++k) {
     const auto& q = points[idx[k]];
     var += (Eigen::Vector3d(q.x, q.y, q.z) - out.mean).cwiseAbs2();
     cvar += (Eigen::Vector3d(q.r, q.g, q.b) - cmean).cwiseAbs2();
     const Eigen::Vector3f& c = cam[idx[k]];
+    zsum += c.z();
     if (c.z() > 0) {
       const float u = c.x() / c.z(), v = c.y() / c.z();
       ulo = std::min(ulo, u);
@@ -70,6 +73,18 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
   }
   var /= n;
   cvar /= n;
+  out.position = out.mean;
+  if (p_.position_vertical_from_aabb) out.position.z() = 0.5 * (lo.z() + hi.z());
+  if (p_.occlusion_completion > 0 && uhi >= ulo) {
+    const Eigen::Vector3d ray = out.position - camera_centre;
+    const double range = ray.norm();
+    // mean camera depth of the cluster: the depth at which the image extent is metric
+    const double depth = zsum / n;
+    if (range > 1e-6 && depth > 1e-6) {
+      const double half_width = 0.5 * static_cast<double>(uhi - ulo) * depth;
+      out.position += (p_.occlusion_completion * half_width / range) * ray;
+    }
+  }
   const Eigen::Vector3d ext = hi - lo;
   const auto& f = p_.feature;
   out.feature[0] = clip01(n / f.max_points);
@@ -98,11 +113,45 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
     const std::size_t m = std::min<std::size_t>(candidates_.size(), static_cast<std::size_t>(p_.n_c));
     std::nth_element(candidates_.begin(), candidates_.begin() + (m - 1), candidates_.end());
     Eigen::Vector3d tp = Eigen::Vector3d::Zero();
+    double z_closest = 0;
     for (std::size_t k = 0; k < m; ++k) {
       const auto& q = points[candidates_[k].second];
       tp += Eigen::Vector3d(q.x, q.y, q.z);
+      z_closest += candidates_[k].first;
     }
     out.track_point = tp / static_cast<double>(m);
+    z_closest /= static_cast<double>(m);
+    if (p_.track_point_bearing != TrackPointBearing::kClosest) {
+      // Bearing from a centroid, depth (camera z) from the n_c closest points: the
+      // centroid moved along its viewing ray to the closest points' depth. On a flat
+      // face the n_c closest points are a random subset (depth-noise ties) whose
+      // lateral mean jitters; a centroid of many points does not. kMiddle: the
+      // middle part's candidates; kCluster: the cluster's overlap points.
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      double zc = 0, nm = 0;
+      if (p_.track_point_bearing == TrackPointBearing::kMiddle) {
+        for (const auto& [z, i] : candidates_) {
+          const auto& q = points[i];
+          c += Eigen::Vector3d(q.x, q.y, q.z);
+          zc += z;
+        }
+        nm = static_cast<double>(candidates_.size());
+      } else {
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::uint32_t i = idx[k];
+          if (use_overlap && !overlap[i]) continue;
+          const auto& q = points[i];
+          c += Eigen::Vector3d(q.x, q.y, q.z);
+          zc += cam[i].z();
+          nm += 1;
+        }
+      }
+      if (nm > 0) {
+        c /= nm;
+        zc /= nm;
+        if (zc > 0) out.track_point = camera_centre + (z_closest / zc) * (c - camera_centre);
+      }
+    }
     out.has_track_point = true;
   }
   const bool overlap_ok = !use_overlap || out.overlap_fraction >= p_.min_overlap_fraction;

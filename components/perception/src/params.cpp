@@ -24,6 +24,15 @@ Validation require_diag6(const char* key, const std::vector<double>& d, bool all
 }
 }  // namespace
 
+const char* to_string(TrackPointBearing b) {
+  switch (b) {
+    case TrackPointBearing::kClosest: return "closest";
+    case TrackPointBearing::kMiddle: return "middle";
+    case TrackPointBearing::kCluster: return "cluster";
+  }
+  return "invalid";
+}
+
 Validation PerceptionParams::validate() const {
   return first_invalid({
       require_positive("max_range", max_range),
@@ -39,11 +48,18 @@ Validation PerceptionParams::validate() const {
       require_non_negative("v_dy", v_dy),
       require_range("s_c", s_c, 1, 1e6),
       require_range("dynamic_confirm", dynamic_confirm, 1, 1e6),
+      require_range("dynamic_release", dynamic_release, 0, 1e6),
+      require_range("max_count_change", max_count_change, 0.0, 1.0),
+      require_range("coast_clear_misses", coast_clear_misses, 0, 1e6),
+      require_non_negative("coast_clear_depth_margin", coast_clear_depth_margin),
+      require_range("occlusion_completion", occlusion_completion, 0.0, 4.0),
       require_range("min_overlap_fraction", min_overlap_fraction, 0.0, 1.0),
       require_range("max_tracks", max_tracks, 1, 1e6),
       require_diag6("kf.q_diag", kf.q_diag, true),
       require_diag6("kf.r_diag", kf.r_diag, false),
       require_diag6("kf.p0_diag", kf.p0_diag, false),
+      require_non_negative("kf.maneuver_nis", kf.maneuver_nis),
+      require_positive("kf.maneuver_min_window", kf.maneuver_min_window),
       require_positive("feature.max_points", feature.max_points),
       require_positive("feature.max_variance", feature.max_variance),
       require_positive("feature.max_volume", feature.max_volume),
@@ -74,8 +90,25 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("v_dy", p.v_dy);
   r.get("s_c", p.s_c);
   r.get("dynamic_confirm", p.dynamic_confirm);
+  r.get("dynamic_release", p.dynamic_release);
   r.get("use_feature_vector", p.use_feature_vector);
   r.get("use_track_point", p.use_track_point);
+  if (r.has("track_point_bearing")) {
+    std::string b;
+    r.get("track_point_bearing", b);
+    if (b == "closest") p.track_point_bearing = TrackPointBearing::kClosest;
+    else if (b == "middle") p.track_point_bearing = TrackPointBearing::kMiddle;
+    else if (b == "cluster") p.track_point_bearing = TrackPointBearing::kCluster;
+    else
+      throw runtime::ConfigError(r.file(), r.key_path("track_point_bearing"),
+                                 "must be closest, middle or cluster (got '" + b + "')");
+  }
+  r.get("max_count_change", p.max_count_change);
+  r.get("gate_last_observation", p.gate_last_observation);
+  r.get("coast_clear_misses", p.coast_clear_misses);
+  r.get("coast_clear_depth_margin", p.coast_clear_depth_margin);
+  r.get("position_vertical_from_aabb", p.position_vertical_from_aabb);
+  r.get("occlusion_completion", p.occlusion_completion);
   r.get("use_fov_overlap", p.use_fov_overlap);
   r.get("min_overlap_fraction", p.min_overlap_fraction);
   r.get("max_tracks", p.max_tracks);
@@ -84,6 +117,8 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("q_diag", p.kf.q_diag);
     c.get("r_diag", p.kf.r_diag);
     c.get("p0_diag", p.kf.p0_diag);
+    c.get("maneuver_nis", p.kf.maneuver_nis);
+    c.get("maneuver_min_window", p.kf.maneuver_min_window);
     c.finish();
   }
   {

@@ -66,7 +66,8 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   cam_.clear();
   overlap_.clear();
   const bool map_on = p_.static_map.enabled;
-  if (map_on) depth_.reset(intr, p_.static_map.depth_cell_px);
+  const bool depth_on = map_on || p_.coast_clear_misses > 0;
+  if (depth_on) depth_.reset(intr, p_.static_map.depth_cell_px);
   const float zmax = static_cast<float>(max_range);
   for (const PointRGB& q : world_cloud.points) {
     if (!(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z))) {
@@ -80,7 +81,7 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
       continue;
     }
     const bool in_cur = curp.contains_camera(pc);
-    if (map_on && in_cur) {
+    if (depth_on && in_cur) {
       const Eigen::Vector2f uv = curp.project(pc);
       depth_.add(uv.x(), uv.y(), pc.z());
     }
@@ -114,7 +115,7 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   for (int c = 0; c < nc; ++c) {
     const std::uint32_t* idx = cluster_idx_.data() + cluster_start_[c];
     const std::size_t n = cluster_start_[c + 1] - cluster_start_[c];
-    features_.compute(points_, cam_, overlap_, idx, n, clusters_[c]);
+    features_.compute(points_, cam_, overlap_, idx, n, camera_pose.translation(), clusters_[c]);
     if (map_on && map_.size() > 0) {
       // Static-map prior: sample up to 64 points; touching refreshes the voxels.
       const std::size_t stride = std::max<std::size_t>(1, n / 64);
@@ -134,6 +135,16 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   tracker_.associate(clusters_);
   timings_.matching_ms = ms_since(t0);
   tracker_.update(t, clusters_);
+  // A coasting track is a ghost when the camera sees through where it should be:
+  // in view, and the nearest return in its depth-image cell (or none) lies more
+  // than coast_clear_depth_margin behind its predicted position.
+  tracker_.clear_seen_through([&](const Eigen::Vector3d& pos) {
+    const Eigen::Vector3f pc = curp.to_camera(pos.cast<float>());
+    if (!curp.contains_camera(pc)) return false;
+    const Eigen::Vector2f uv = curp.project(pc);
+    return depth_.min_depth(uv.x(), uv.y()) >
+           pc.z() + static_cast<float>(p_.coast_clear_depth_margin);
+  });
   timings_.kf_ms = kf_ms + ms_since(t0);
 
   // --- Output + static map fusion.

@@ -42,8 +42,12 @@ void Tracker::associate(const std::vector<ClusterObservation>& clusters) {
   const double gate2 = p_.d_m * p_.d_m;
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     const Eigen::Vector3d pred = tracks_[i].kf.position();
+    const Eigen::Vector3d last = tracks_[i].last_observed;
     for (int k = 0; k < static_cast<int>(clusters.size()); ++k) {
-      const double d2 = (clusters[k].mean - pred).squaredNorm();
+      double d2 = (clusters[k].position - pred).squaredNorm();
+      // Also gate around the last observed position: a track whose prediction ran
+      // past a sudden reversal or stop still finds its obstacle.
+      if (p_.gate_last_observation) d2 = std::min(d2, (clusters[k].position - last).squaredNorm());
       if (!(d2 < gate2)) continue;
       const double cost = p_.use_feature_vector
                               ? feature_distance(tracks_[i].feature, clusters[k].feature)
@@ -69,9 +73,10 @@ void Tracker::associate(const std::vector<ClusterObservation>& clusters) {
 namespace {
 void set_observation(Track& tr, const ClusterObservation& c, const Eigen::Vector3d& position) {
   tr.position = position;
+  tr.last_observed = c.position;
   tr.aabb_min_offset = c.aabb_min - position;
   tr.aabb_max_offset = c.aabb_max - position;
-  tr.track_point_offset = (c.has_track_point ? c.track_point : c.mean) - position;
+  tr.track_point_offset = (c.has_track_point ? c.track_point : c.position) - position;
   tr.point_count = c.point_count;
   tr.feature = c.feature;
 }
@@ -94,8 +99,16 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     if (c.observable) {
       int best = -1;
       double best_err = 0;
+      const bool after_maneuver = t - tr.t_maneuver < p_.d_t;
       for (int i = 0; i < tr.hist_size; ++i) {
         const double age = t - tr.sample(i).t;
+        if (after_maneuver) {
+          // Within d_t of a manoeuvre: the oldest sample taken since it, at least
+          // kf.maneuver_min_window old (a d_t window would still span the manoeuvre).
+          if (tr.sample(i).t + 1e-9 < tr.t_maneuver || age < p_.kf.maneuver_min_window) continue;
+          if (best < 0) best = i;  // samples are oldest first
+          continue;
+        }
         if (age < 0.75 * p_.d_t || age > 2.0 * p_.d_t) continue;
         const double err = std::abs(age - p_.d_t);
         if (best < 0 || err < best_err) {
@@ -103,20 +116,41 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           best_err = err;
         }
       }
-      if (best >= 0) {
+      // A pair whose point counts differ by more than max_count_change (relative)
+      // is a merge, split or occlusion, not a displacement: no velocity observation.
+      const auto count_ok = [&](const TrackSample& s) {
+        if (p_.max_count_change <= 0) return true;
+        const double a = s.point_count, b = c.point_count;
+        return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
+      };
+      if (best >= 0 && !count_ok(tr.sample(best))) ++counters_.count_change_rejected;
+      if (best >= 0 && count_ok(tr.sample(best))) {
         const TrackSample& s = tr.sample(best);
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         tr.velocity_obs = (now - then) / (t - s.t);
         tr.has_velocity_obs = true;
       }
-      tr.push({t, c.track_point, c.overlap_mean});
+      tr.push({t, c.track_point, c.overlap_mean, c.point_count});
     }
     bool to_map = false;
     if (tr.has_velocity_obs) {
       const bool moving = tr.velocity_obs.norm() > v_dy;
       Vec6 z;
-      z << c.mean, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
+      z << c.position, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
+      if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic) {
+        // Manoeuvre: a velocity innovation beyond the gate (normalised innovation
+        // squared, 3 dof) means the constant-velocity model broke (a turn, a stop, a
+        // reversal); the filter's covariance is reset towards the initial one so that
+        // it follows the observation instead of lagging behind it.
+        const Eigen::Vector3d dv = tr.velocity_obs - tr.kf.velocity();
+        const Eigen::Matrix3d s_vv = tr.kf.P().block<3, 3>(3, 3) + r_.block<3, 3>(3, 3);
+        if (dv.dot(s_vv.ldlt().solve(dv)) > p_.kf.maneuver_nis) {
+          tr.kf.reset_covariance(p0_);
+          tr.t_maneuver = t;
+          ++counters_.maneuvers;
+        }
+      }
       tr.kf.update(z, r_);           // eq. 4-6
       const bool dynamic_obs = moving && tr.kf.velocity().norm() > v_dy;
       if (dynamic_obs) {
@@ -136,9 +170,15 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           tr.cls = ObstacleClass::kStatic;
           to_map = tr.static_count >= p_.s_c;
         }
+      } else if (p_.dynamic_release > 0 && tr.static_count >= p_.dynamic_release) {
+        // A dynamic track seen static dynamic_release times in a row was a static
+        // obstacle (or one that stopped): back to static, and the S_c rule applies.
+        tr.cls = ObstacleClass::kStatic;
+        tr.dynamic_count = 0;
+        to_map = tr.static_count >= p_.s_c;
       }
     }
-    set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.mean);
+    set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.position);
     if (to_map) {
       // S_c rule: abandon the filter, forward the cluster to map fusion.
       to_map_.push_back(tr.cluster);
@@ -160,7 +200,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       Track tmp;
       tmp.kf.init(Vec6::Zero(), p0_);
       tmp.cls = c.static_prior ? ObstacleClass::kStatic : ObstacleClass::kUnknown;
-      set_observation(tmp, c, c.mean);
+      set_observation(tmp, c, c.position);
       Obstacle o = make_obstacle(tmp);
       o.id = 0;
       retired_.push_back(o);
@@ -170,14 +210,14 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.id = next_id_++;
     if (next_id_ == 0) next_id_ = 1;
     Vec6 x0;
-    x0 << c.mean, Eigen::Vector3d::Zero();
+    x0 << c.position, Eigen::Vector3d::Zero();
     tr.kf.init(x0, p0_);
     tr.cls = c.static_prior ? ObstacleClass::kStatic : ObstacleClass::kUnknown;
     tr.t_filter = t;
     tr.last_matched = t;
     tr.cluster = k;
-    if (c.observable) tr.push({t, c.track_point, c.overlap_mean});
-    set_observation(tr, c, c.mean);
+    if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count});
+    set_observation(tr, c, c.position);
     tracks_.push_back(tr);
     ++counters_.created;
   }

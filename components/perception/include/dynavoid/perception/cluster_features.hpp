@@ -23,13 +23,21 @@ double feature_distance(const FeatureVector& a, const FeatureVector& b);
 
 /// What one current cluster ob_2k contributes to the tracker.
 struct ClusterObservation {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< p^m_2: mean of all points, E
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  ///< mean of all points, E
+  /// p^m_2, the observed position (E): the mean (the paper), with
+  /// position_vertical_from_aabb its height is the AABB's mid-height, and with
+  /// occlusion_completion k > 0 it is moved away from the camera along its viewing
+  /// ray by k times half the cluster's horizontal image extent (in metres at its
+  /// depth): the hidden back of a body about as deep as it is wide.
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d aabb_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d aabb_max = Eigen::Vector3d::Zero();
   FeatureVector feature{};
   /// \hat{p}^m_2: centre of the n_c points closest along the camera z inside the
   /// middle part of the cluster (image AABB shrunk by alpha), E. Only points in the
-  /// FOV overlap are candidates when use_fov_overlap.
+  /// FOV overlap are candidates when use_fov_overlap. With track_point_bearing
+  /// middle / cluster, its bearing is that of the middle part's / the cluster's
+  /// overlap centroid and only its camera depth is the n_c closest points' mean.
   Eigen::Vector3d track_point = Eigen::Vector3d::Zero();
   bool has_track_point = false;
   /// Mean of the cluster's points inside the FOV overlap (the velocity source when
@@ -50,10 +58,12 @@ class ClusterFeatureExtractor {
   explicit ClusterFeatureExtractor(const PerceptionParams& p) : p_(p) {}
 
   /// points: world points (E); cam: the same points in the current camera frame;
-  /// overlap: FOV-overlap mask (1 = inside both views); idx[0..count): the cluster.
+  /// overlap: FOV-overlap mask (1 = inside both views); idx[0..count): the cluster;
+  /// camera_centre: the optical centre in E (the track point's viewing ray).
   void compute(const std::vector<PointRGB>& points, const std::vector<Eigen::Vector3f>& cam,
                const std::vector<std::uint8_t>& overlap, const std::uint32_t* idx,
-               std::size_t count, ClusterObservation& out);
+               std::size_t count, const Eigen::Vector3d& camera_centre,
+               ClusterObservation& out);
 
  private:
   const PerceptionParams& p_;

@@ -40,6 +40,15 @@ class ConstantVelocityKf {
     p_ = 0.5 * (p_ + p_.transpose()).eval();
   }
 
+  /// Manoeuvre (not part of eq. 2-7): the state is uncertain again. P becomes p0,
+  /// except that the position block keeps its own value when that is larger, so
+  /// the next update follows the observation instead of the broken prediction.
+  void reset_covariance(const Mat6& p0) {
+    const Eigen::Matrix3d pp = p_.block<3, 3>(0, 0);
+    p_ = p0;
+    p_.block<3, 3>(0, 0) = pp + p0.block<3, 3>(0, 0);
+  }
+
   const Vec6& x() const { return x_; }
   const Mat6& P() const { return p_; }
   Eigen::Vector3d position() const { return x_.head<3>(); }

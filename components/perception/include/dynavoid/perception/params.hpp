@@ -19,9 +19,15 @@ struct DbscanParams {
 /// Kalman filter noise (eq. 3, 4). Diagonals, order [px py pz vx vy vz]; Q is per
 /// filter step (the paper's constant "error matrix"), R per observation.
 struct KalmanParams {
-  std::vector<double> q_diag{1e-3, 1e-3, 1e-3, 2e-2, 2e-2, 2e-2};   ///< m^2, (m/s)^2
-  std::vector<double> r_diag{1e-2, 1e-2, 1e-2, 4e-2, 4e-2, 4e-2};   ///< m^2, (m/s)^2
-  std::vector<double> p0_diag{1e-2, 1e-2, 1e-2, 1.0, 1.0, 1.0};     ///< initial P
+  std::vector<double> q_diag{1e-3, 1e-3, 1e-3, 5e-4, 5e-4, 1e-4};   ///< m^2, (m/s)^2
+  std::vector<double> r_diag{5e-3, 5e-3, 5e-3, 4e-2, 4e-2, 0.2};    ///< m^2, (m/s)^2
+  std::vector<double> p0_diag{1e-2, 1e-2, 1e-2, 1.0, 1.0, 1e-2};    ///< initial P
+  /// Manoeuvre gate on a dynamic track's velocity innovation (normalised innovation
+  /// squared, 3 dof): beyond it P is reset to p0 (position block: + p0); 0 = off.
+  double maneuver_nis = 16.0;
+  /// s. For d_t after a manoeuvre the velocity observation uses the oldest sample
+  /// taken since the manoeuvre, once it is at least this old (not one across it).
+  double maneuver_min_window = 0.066;
 };
 
 /// Normalisation of the feature vector (eq. 1) to 0-1; every element is clipped.
@@ -45,6 +51,10 @@ struct StaticMapParams {
   int depth_cell_px = 8;       ///< px, cell of the coarse depth image used for clearing
 };
 
+enum class TrackPointBearing : std::uint8_t { kClosest, kMiddle, kCluster };
+/// "closest", "middle", "cluster".
+const char* to_string(TrackPointBearing b);
+
 struct PerceptionParams {
   double max_range = 8.0;       ///< m, points deeper than this (camera z) are dropped (paper 5.1)
   double min_depth = 0.1;       ///< m, FOV test: points closer than this are outside the view
@@ -56,9 +66,33 @@ struct PerceptionParams {
   double d_t = 0.2;             ///< s, displacement interval of the velocity observation (Table 2)
   double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
-  int dynamic_confirm = 2;      ///< consecutive dynamic classifications to become dynamic
+  int dynamic_confirm = 6;      ///< consecutive dynamic classifications to become dynamic
+  /// Consecutive static classifications that turn a dynamic track static again
+  /// (then the S_c rule applies); 0 = a dynamic track stays dynamic while tracked.
+  int dynamic_release = 3;
   bool use_feature_vector = true;  ///< match on feature distance (eq. 1) inside the d_m gate
   bool use_track_point = true;     ///< velocity from the track point, else from the cluster mean
+  /// Where the track point's bearing (its position across the view) comes from; its
+  /// depth is always the n_c closest points' mean camera z. kClosest: the centre of
+  /// the n_c closest points (the paper, literally); kMiddle: the centroid of the
+  /// middle part; kCluster: the centroid of the cluster's overlap points.
+  TrackPointBearing track_point_bearing = TrackPointBearing::kCluster;
+  /// Displacement pairs whose cluster sizes differ by more than this fraction of
+  /// the larger are no velocity observation (merge, split, occlusion); 0 = off.
+  double max_count_change = 0.15;
+  /// Matching gate d_m also around the track's last observed position, not only its
+  /// Kalman prediction (keeps a track through a sudden reversal).
+  bool gate_last_observation = true;
+  /// Consecutive frames a coasting track's predicted position is seen through (in
+  /// view, nothing within coast_clear_depth_margin in front of or behind it) before
+  /// it is deleted, before t_kf; 0 = coast for t_kf (the paper).
+  int coast_clear_misses = 3;
+  double coast_clear_depth_margin = 0.5;  ///< m
+  /// Observed position p^m_2: height from the AABB's mid-height instead of the mean.
+  bool position_vertical_from_aabb = true;
+  /// Observed position p^m_2 moved back along its viewing ray by this times half the
+  /// cluster's horizontal extent (the occluded back of the body); 0 = the mean (paper).
+  double occlusion_completion = 0.35;
   bool use_fov_overlap = true;     ///< displacement analysis only on points seen by both views
   double min_overlap_fraction = 0.5;  ///< cluster share inside the FOV overlap to be analysed
   int max_tracks = 128;         ///< bound on live tracks (clusters beyond are reported untracked)

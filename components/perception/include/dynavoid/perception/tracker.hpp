@@ -19,6 +19,7 @@ struct TrackSample {
   TimeS t = 0;
   Eigen::Vector3d track_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::uint32_t point_count = 0;  ///< cluster size (max_count_change)
 };
 
 struct Track {
@@ -31,11 +32,14 @@ struct Track {
   int dynamic_count = 0;  ///< consecutive dynamic classifications (dynamic_confirm)
   TimeS t_filter = 0;     ///< time the filter state refers to
   TimeS last_matched = 0;
+  TimeS t_maneuver = -1e300;  ///< last manoeuvre detected (kf.maneuver_nis)
+  int coast_misses = 0;       ///< consecutive coasting frames seen through (coast_clear_misses)
   int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
   bool has_velocity_obs = false;             ///< a velocity observation this frame
   Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
   // Last observation, relative to the reported position (for coasting output).
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< reported position
+  Eigen::Vector3d last_observed = Eigen::Vector3d::Zero();  ///< p^m_2 of the last matched cluster
   Eigen::Vector3d aabb_min_offset = Eigen::Vector3d::Zero();
   Eigen::Vector3d aabb_max_offset = Eigen::Vector3d::Zero();
   Eigen::Vector3d track_point_offset = Eigen::Vector3d::Zero();
@@ -54,6 +58,9 @@ struct TrackerCounters {
   std::uint64_t deleted_unmatched = 0;  ///< unmatched for longer than t_kf
   std::uint64_t dropped_static = 0;     ///< S_c rule: filter dropped, cluster to the map
   std::uint64_t overflow = 0;           ///< clusters not tracked because of max_tracks
+  std::uint64_t count_change_rejected = 0;  ///< displacement pairs rejected by max_count_change
+  std::uint64_t maneuvers = 0;          ///< velocity covariance resets (kf.maneuver_nis)
+  std::uint64_t deleted_seen_through = 0;  ///< coasting tracks deleted by coast_clear_misses
 };
 
 class Tracker {
@@ -87,6 +94,25 @@ class Tracker {
     predict(t);
     associate(clusters);
     update(t, clusters);
+  }
+
+  /// Coasting tracks (unmatched this frame) for which seen_through(predicted
+  /// position) is true count a miss; coast_clear_misses misses in a row delete the
+  /// track before t_kf (the camera sees where it should be, and it is not there).
+  /// A matched frame resets the count. No-op when coast_clear_misses is 0.
+  template <class SeenThrough>
+  void clear_seen_through(SeenThrough&& seen_through) {
+    if (p_.coast_clear_misses <= 0) return;
+    for (auto& tr : tracks_) {
+      if (tr.cluster >= 0) {
+        tr.coast_misses = 0;
+        continue;
+      }
+      tr.coast_misses = seen_through(tr.kf.position()) ? tr.coast_misses + 1 : 0;
+    }
+    const auto before = tracks_.size();
+    std::erase_if(tracks_, [&](const Track& tr) { return tr.coast_misses >= p_.coast_clear_misses; });
+    counters_.deleted_seen_through += before - tracks_.size();
   }
 
   /// Appends one obstacle per live track (matched or coasting), then the clusters
