@@ -4,7 +4,7 @@ state_max_age: 0.1      # s, reject a cloud when the nearest vehicle state is fa
 history_length: 64      # vehicle states kept (ring buffer)
 overlap: true           # output Pcl_w U Pcl_{w-1}, pose = mean of the two (paper 3.3)
 overlap_max_gap: 0.1    # s, the previous frame is overlapped only if at most this much older
-compensation: true      # eq. 8 ego-motion compensation (false: nearest state's pose as is)
+compensation: true      # eq. 8 ego-motion compensation (false: newest state's pose as is)
 # Camera on the body (body FLU), same as the scenario's camera.mount:
 # rpy_deg = [roll, pitch, yaw] about body x, y, z, R = Rz*Ry*Rx; positive pitch tilts DOWN.
 mount:

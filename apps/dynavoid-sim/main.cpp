@@ -5,6 +5,7 @@
 // components/sim (no DDS); this node paces it against the wall clock at the
 // scenario's real_time_factor and adapts its inputs and outputs to topics.
 #include <cmath>
+#include <deque>
 #include <thread>
 
 #include "Clock.h"
@@ -45,20 +46,26 @@ struct SimNodeParams {
   double clock_period_s = 0.002;     ///< s of sim time between clock samples
   bool publish_camera_in_oracle = false;  ///< render camera/rgbd also in oracle runs
   double real_time_factor = 0;       ///< > 0 overrides the scenario's
+  /// s of sim time between a frame's exposure (its stamp) and its publication on
+  /// camera/rgbd: the camera/driver delay. The ground truth is not delayed.
+  double camera_latency_s = 0;
 };
 
 void read_node(ParamReader& r, SimNodeParams& p) {
-  sim::read(r, p.sim);
+  // Node keys first: sim::read() ends with finish(), which rejects keys not read yet.
   r.get("px4_namespace", p.px4_namespace);
   r.get("clock_period_s", p.clock_period_s);
   r.get("publish_camera_in_oracle", p.publish_camera_in_oracle);
   r.get("real_time_factor", p.real_time_factor);
+  r.get("camera_latency_s", p.camera_latency_s);
+  sim::read(r, p.sim);
 }
 
 Validation validate_node(const SimNodeParams& p) {
   if (auto v = p.sim.validate()) return v;
   return first_invalid({require_positive("clock_period_s", p.clock_period_s),
-                        require_non_negative("real_time_factor", p.real_time_factor)});
+                        require_non_negative("real_time_factor", p.real_time_factor),
+                        require_range("camera_latency_s", p.camera_latency_s, 0.0, 0.5)});
 }
 
 std::string fmu(const std::string& ns, const std::string& leaf) {
@@ -295,6 +302,19 @@ int main(int argc, char** argv) {
     px4m::VehicleLocalPosition_ lpos_msg;
     px4m::VehicleStatus_ status_msg;
 
+    // Frames held for camera_latency_s (oldest first; at most kMaxHeld, older ones
+    // are dropped and counted, as a driver queue would).
+    std::deque<msg::RgbdFrame> held;
+    constexpr std::size_t kMaxHeld = 16;
+    ctx.diag().declare("frames_dropped_latency");
+    auto publish_held = [&] {
+      while (!held.empty() &&
+             convert::from_msg(held.front().header().stamp()) + params.camera_latency_s <=
+                 simulator.now() + 1e-9) {
+        rgbd_w.write(held.front());
+        held.pop_front();
+      }
+    };
     const auto wall0 = std::chrono::steady_clock::now();
     const double sim0 = simulator.now();
     double next_clock = 0;
@@ -353,7 +373,15 @@ int main(int argc, char** argv) {
             rgbd_msg.cy(f.intrinsics.cy);
             rgbd_msg.depth() = f.depth_mm;
             rgbd_msg.color() = f.rgb;
-            rgbd_w.write(rgbd_msg);
+            if (params.camera_latency_s > 0) {
+              if (held.size() >= kMaxHeld) {
+                held.pop_front();
+                ctx.diag().count("frames_dropped_latency");
+              }
+              held.push_back(rgbd_msg);
+            } else {
+              rgbd_w.write(rgbd_msg);
+            }
             ctx.diag().record_ms("step_with_render", step_ms);
           }
           if (oracle_w) {
@@ -364,6 +392,7 @@ int main(int argc, char** argv) {
           }
           ctx.diag().count("frames");
         }
+        publish_held();
         if (simulator.now() >= next_clock) {
           publish_clock();
           next_clock = simulator.now() + params.clock_period_s;

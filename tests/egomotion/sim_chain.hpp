@@ -7,8 +7,9 @@
 // Timing model: the sim renders a frame at its stamp t_f. The chain holds it for
 // `camera_latency_s` of sim time (the camera/USB/ingest delay), feeding the vehicle
 // states produced meanwhile (every `state_period_s`, true state) to the egomotion
-// core, then processes it: so the newest state is camera_latency_s newer than the
-// frame, as on a vehicle whose camera frames arrive late.
+// core, plus the state of the processing instant, then processes it: so the newest
+// state is camera_latency_s newer than the frame, as on a vehicle whose camera
+// frames arrive late.
 #pragma once
 
 #include <cmath>
@@ -57,7 +58,7 @@ class SimChain {
       const TimeS t = sim_.now();
       command(t);
       if (t + 1e-9 >= next_state_t_) {
-        ego_.add_state(sim_.true_state());
+        add_state();
         next_state_t_ = t + o_.state_period_s;
       }
       if (due.frame) {
@@ -75,6 +76,9 @@ class SimChain {
       }
       if (holding_ && t + 1e-9 >= held_.stamp + o_.camera_latency_s) {
         holding_ = false;
+        // The state of this instant arrives just before the frame: the newest state
+        // is then exactly camera_latency_s newer than the frame.
+        if (o_.camera_latency_s > 0 && t > last_state_t_) add_state();
         out.truth = held_truth_;
         out.true_camera_pose = held_pose_;
         out.camera_status = camera_.process(held_.view(), out.camera_cloud);
@@ -87,6 +91,11 @@ class SimChain {
   }
 
  private:
+  void add_state() {
+    ego_.add_state(sim_.true_state());
+    last_state_t_ = sim_.now();
+  }
+
   void command(TimeS t) {
     if (!o_.velocity_e) return;
     // Offboard heartbeat at 50 Hz, velocity setpoints (NED), then the mode switch.
@@ -119,7 +128,7 @@ class SimChain {
   camera::FrameProcessor camera_;
   egomotion::Egomotion ego_;
   SimChainOptions o_;
-  double next_state_t_ = 0, next_cmd_t_ = 0;
+  double next_state_t_ = 0, next_cmd_t_ = 0, last_state_t_ = -1;
   bool offboard_sent_ = false;
   bool holding_ = false;
   camera::DepthFrame held_;

@@ -61,6 +61,16 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.v_dy, d.v_dy);
   EXPECT_EQ(p.s_c, d.s_c);
   EXPECT_EQ(p.dynamic_confirm, d.dynamic_confirm);
+  EXPECT_EQ(p.dynamic_release, d.dynamic_release);
+  EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);
+  EXPECT_EQ(p.max_count_change, d.max_count_change);
+  EXPECT_EQ(p.gate_last_observation, d.gate_last_observation);
+  EXPECT_EQ(p.coast_clear_misses, d.coast_clear_misses);
+  EXPECT_EQ(p.coast_clear_depth_margin, d.coast_clear_depth_margin);
+  EXPECT_EQ(p.position_vertical_from_aabb, d.position_vertical_from_aabb);
+  EXPECT_EQ(p.occlusion_completion, d.occlusion_completion);
+  EXPECT_EQ(p.kf.maneuver_nis, d.kf.maneuver_nis);
+  EXPECT_EQ(p.kf.maneuver_min_window, d.kf.maneuver_min_window);
   EXPECT_EQ(p.use_feature_vector, d.use_feature_vector);
   EXPECT_EQ(p.use_track_point, d.use_track_point);
   EXPECT_EQ(p.use_fov_overlap, d.use_fov_overlap);

@@ -103,10 +103,14 @@ EgoStatus Egomotion::camera_pose_at(TimeS stamp, CameraPoseEstimate& out) const 
   out.interpolated = false;
 
   if (!params_.compensation) {
-    const VehicleState& near =
-        (s0 && s1) ? ((stamp - s0->stamp) <= (s1->stamp - stamp) ? *s0 : *s1) : base;
-    if (!rates_ok(near, params_.omega_max)) return EgoStatus::kAngularRateGate;
-    out.camera_pose = camera_from_body_state(near);
+    // What a pipeline without eq. 8 does: the latest vehicle state message as is,
+    // whatever its time gap to the cloud (the paper's t_gap is cloud stamp minus the
+    // stamp of that latest state).
+    const VehicleState& latest = at(count_ - 1);
+    out.state_stamp = latest.stamp;
+    out.t_gap = stamp - latest.stamp;
+    if (!rates_ok(latest, params_.omega_max)) return EgoStatus::kAngularRateGate;
+    out.camera_pose = camera_from_body_state(latest);
     return EgoStatus::kOk;
   }
 

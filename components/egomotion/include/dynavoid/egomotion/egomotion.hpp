@@ -90,8 +90,9 @@ class Egomotion {
   /// propagated backward (weight (stamp - t0) / (t1 - t0), translation linear,
   /// rotation slerp) — exact for constant-acceleration motion; without a newer
   /// state, extrapolated from the newest. With compensation off, the pose of the
-  /// nearest state as is. Returns kNoState, kStaleState or kAngularRateGate when
-  /// it cannot.
+  /// newest state in the history as is (the latest state message, whatever its
+  /// gap to the cloud stamp: what an uncompensated pipeline uses). Returns
+  /// kNoState, kStaleState or kAngularRateGate when it cannot.
   EgoStatus camera_pose_at(TimeS stamp, CameraPoseEstimate& out) const;
 
   /// Places a camera-frame cloud in E (see WorldCloud). On a rejection out.cloud is

@@ -43,8 +43,9 @@ struct EgomotionParams {
   /// s, the previous frame is overlapped only if it is at most this much older
   /// (after drops, a frame far in the past is not a neighbour).
   double overlap_max_gap = 0.1;
-  /// eq. 8 compensation; false = use the nearest state's pose as is (to measure
-  /// the uncompensated error).
+  /// eq. 8 compensation; false = use the newest state's pose as is, the latest
+  /// state message whatever its time gap to the cloud (to measure the
+  /// uncompensated error).
   bool compensation = true;
   CameraMount mount;
 

@@ -1,0 +1,319 @@
+// The estimator switches this project adds to the paper's method (issue 8), each
+// against hand-built clusters and with the switch off as the reference:
+// track point bearing, observed-position completion, count guard, second gate,
+// manoeuvre reset, dynamic release, seen-through coasting deletion.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dynavoid/perception/perception.hpp"
+#include "dynavoid/runtime/config.hpp"
+#include "scene.hpp"
+
+using namespace dynavoid;
+using namespace dynavoid::perception;
+using namespace perception_test;
+
+namespace {
+constexpr double kFrame = 1.0 / 30.0;
+
+// Everything of this project off (the paper as written), no map.
+PerceptionParams paper() {
+  PerceptionParams p;
+  p.static_map.enabled = false;
+  p.occlusion_completion = 0;
+  p.position_vertical_from_aabb = false;
+  p.track_point_bearing = TrackPointBearing::kClosest;
+  p.max_count_change = 0;
+  p.gate_last_observation = false;
+  p.coast_clear_misses = 0;
+  p.kf.maneuver_nis = 0;
+  p.dynamic_release = 0;
+  p.dynamic_confirm = 2;
+  return p;
+}
+
+// Deterministic jitter in [-a, a] (splitmix-style hash of frame and point index).
+double jitter(std::uint64_t frame, std::uint64_t i, double a) {
+  std::uint64_t z = frame * 0x9E3779B97F4A7C15ull + i * 0xBF58476D1CE4E5B9ull + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return a * (2.0 * static_cast<double>(z >> 11) / 9007199254740992.0 - 1.0);
+}
+
+// A flat 0.8 x 0.8 face 5 m ahead whose points carry +-2 cm depth noise per frame
+// (what a depth camera gives): every point of it is a "closest" candidate.
+Cloud noisy_wall(int k) {
+  std::vector<PointRGB> pts;
+  add_front_face(pts, 5.0, 0.0, 1.0, 0.4, 0.4, 0.05, 150, 120, 90);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    pts[i].x += static_cast<float>(jitter(static_cast<std::uint64_t>(k), i, 0.02));
+  return cloud_at(k * kFrame, pts);
+}
+
+// A 0.5 x 0.5 face 4 m ahead at lateral position y.
+Cloud face_at(double t, double y) {
+  std::vector<PointRGB> pts;
+  add_front_face(pts, 4.0, y, 1.0, 0.25, 0.25, 0.05, 200, 200, 40);
+  return cloud_at(t, pts);
+}
+
+bool any_dynamic(const ObstacleSet& s) {
+  for (const auto& o : s.obstacles)
+    if (o.cls == ObstacleClass::kDynamic) return true;
+  return false;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, TrackPointBearingFromACentroidIsStableOnANoisyFlatFace) {
+  double spread[3] = {0, 0, 0};
+  int fast_obs[3] = {0, 0, 0};
+  const TrackPointBearing modes[3] = {TrackPointBearing::kClosest, TrackPointBearing::kMiddle,
+                                      TrackPointBearing::kCluster};
+  for (int m = 0; m < 3; ++m) {
+    // GIVEN a static noisy wall observed for 2 s
+    PerceptionParams p = paper();
+    p.track_point_bearing = modes[m];
+    p.s_c = 1000;  // keep the track, to watch its track point
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 60; ++k) {
+      per.process(noisy_wall(k), cam, intrinsics());
+      ASSERT_EQ(per.clusters().size(), 1u);
+      ASSERT_EQ(per.tracker().tracks().size(), 1u);
+      const auto& tr = per.tracker().tracks()[0];
+      fast_obs[m] += tr.has_velocity_obs && tr.velocity_obs.norm() > p.v_dy ? 1 : 0;
+      const double y = per.clusters()[0].track_point.y();
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+      // its depth is the closest points' depth in every mode
+      EXPECT_LT(per.clusters()[0].track_point.x(), 4.99) << k;
+    }
+    spread[m] = hi - lo;
+  }
+  // THEN the closest points' centre wanders across the face (the paper's point) and
+  // many of its displacements read faster than v_dy, while a centroid bearing stays
+  // put and the wall reads static
+  EXPECT_GT(spread[0], 0.1);
+  EXPECT_GT(fast_obs[0], 10);
+  EXPECT_LT(spread[1], 0.04);
+  EXPECT_LT(spread[2], 0.01);
+  EXPECT_EQ(fast_obs[1], 0);
+  EXPECT_EQ(fast_obs[2], 0);
+}
+
+TEST(PerceptionEstimator, ObservedPositionCompletionAndAabbHeight) {
+  // GIVEN a 0.4 m wide face 5 m ahead (camera at height 1), with a 0.2 m strip added
+  // on top of its left half so that the mean height is above the box's mid-height
+  std::vector<PointRGB> pts;
+  add_front_face(pts, 5.0, 0.0, 1.0, 0.2, 0.2, 0.05, 100, 100, 100);
+  add_front_face(pts, 5.0, 0.1, 1.3, 0.1, 0.05, 0.05, 100, 100, 100);
+  const Pose cam = camera_pose({0, 0, 1});
+  PerceptionParams p = paper();
+  Perception off(p);
+  off.process(cloud_at(0, pts), cam, intrinsics());
+  ASSERT_EQ(off.clusters().size(), 1u);
+  const ClusterObservation c0 = off.clusters()[0];
+  // THEN off, the observed position is the mean
+  EXPECT_NEAR((c0.position - c0.mean).norm(), 0.0, 1e-12);
+  EXPECT_GT(c0.mean.z(), 1.01);
+  // WHEN the AABB height is on THEN its height is the AABB mid-height (0.8 .. 1.35)
+  p.position_vertical_from_aabb = true;
+  Perception height(p);
+  height.process(cloud_at(0, pts), cam, intrinsics());
+  const double mid = 0.5 * (0.8 + 1.35);
+  EXPECT_NEAR(height.clusters()[0].position.z(), mid, 1e-5);
+  EXPECT_NEAR(height.clusters()[0].position.x(), c0.mean.x(), 1e-12);
+  // WHEN a completion of 0.5 is on too
+  p.occlusion_completion = 0.5;
+  Perception on(p);
+  on.process(cloud_at(0, pts), cam, intrinsics());
+  const ClusterObservation c1 = on.clusters()[0];
+  // THEN it moved away from the camera along its ray by 0.5 * half the horizontal
+  // extent: the face spans y in [-0.2, 0.2] at depth 5, i.e. 0.2 m half width
+  const Eigen::Vector3d start(c0.mean.x(), c0.mean.y(), mid);
+  const Eigen::Vector3d ray = (start - Eigen::Vector3d(0, 0, 1)).normalized();
+  EXPECT_NEAR((c1.position - start).dot(ray), 0.5 * 0.2, 2e-3);
+  EXPECT_NEAR((c1.position - start).cross(ray).norm(), 0.0, 1e-6);
+}
+
+TEST(PerceptionEstimator, CountGuardIgnoresAMergeAsADisplacement) {
+  bool dynamic[2] = {false, false};
+  std::uint64_t rejected[2] = {0, 0};
+  for (int guard = 0; guard < 2; ++guard) {
+    // GIVEN a static face that, from frame 20 on, touches a second static face to its
+    // side (one DBSCAN cluster, 50 % more points, centroid 0.15 m to the side)
+    PerceptionParams p = paper();
+    p.track_point_bearing = TrackPointBearing::kCluster;
+    p.max_count_change = guard ? 0.15 : 0.0;
+    p.s_c = 1000;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    for (int k = 0; k < 40; ++k) {
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 90, 90, 0.5);
+      if (k >= 20) add_front_face(pts, 4.0, 0.5, 1.0, 0.15, 0.3, 0.05, 90, 90, 90, 0.5);
+      dynamic[guard] |= any_dynamic(per.process(cloud_at(k * kFrame, pts), cam, intrinsics()));
+      ASSERT_EQ(per.clusters().size(), 1u) << k;
+    }
+    rejected[guard] = per.tracker().counters().count_change_rejected;
+  }
+  // THEN without the guard the merge reads as a motion; with it, those pairs are no
+  // velocity observation and the obstacle stays static
+  EXPECT_TRUE(dynamic[0]);
+  EXPECT_EQ(rejected[0], 0u);
+  EXPECT_FALSE(dynamic[1]);
+  EXPECT_GT(rejected[1], 3u);
+}
+
+namespace {
+// A face moving at 2 m/s along +y from y = -1 for 0.9 s, then reversing instantly.
+double reversing_y(double t) { return t < 0.9 ? -1.0 + 2.0 * t : 0.8 - 2.0 * (t - 0.9); }
+
+struct ReversalResult {
+  std::uint64_t created = 0;
+  double vy_after = 0;  ///< filter velocity 0.3 s after the reversal
+  std::uint64_t maneuvers = 0;
+};
+
+// hidden: the face is not seen from frame 28 to 36 (t = 0.93 .. 1.2 s), i.e. it
+// reverses unseen, and the run goes on to frame 45.
+ReversalResult run_reversal(bool gate_last, double nis, bool hidden = false) {
+  PerceptionParams p = paper();
+  p.gate_last_observation = gate_last;
+  p.kf.maneuver_nis = nis;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  ReversalResult r;
+  const int last = hidden ? 45 : 36;
+  for (int k = 0; k <= last; ++k) {
+    const double t = k * kFrame;
+    if (hidden && k >= 28 && k <= 36)
+      per.process(cloud_at(t, {}), cam, intrinsics());
+    else
+      per.process(face_at(t, reversing_y(t)), cam, intrinsics());
+  }
+  r.created = per.tracker().counters().created;
+  r.maneuvers = per.tracker().counters().maneuvers;
+  for (const auto& tr : per.tracker().tracks())
+    if (tr.cluster >= 0) r.vy_after = tr.kf.velocity().y();
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, SecondGateKeepsTheTrackThroughAReversal) {
+  // GIVEN a face at 2 m/s that reverses while unseen for 0.3 s, reappearing 0.67 m
+  // from where it was last seen and 1.33 m from where its filter predicts it
+  // WHEN matched on the prediction only
+  const ReversalResult off = run_reversal(false, 0, true);
+  // THEN the prediction is beyond the d_m gate and a second track starts
+  EXPECT_EQ(off.created, 2u);
+  // WHEN the gate also holds around the last observation THEN one track throughout
+  const ReversalResult on = run_reversal(true, 0, true);
+  EXPECT_EQ(on.created, 1u);
+}
+
+TEST(PerceptionEstimator, ManoeuvreResetLetsTheFilterFollowAReversal) {
+  // GIVEN the reversal, one track (second gate on), 0.3 s after it
+  const ReversalResult lag = run_reversal(true, 0);
+  const ReversalResult fast = run_reversal(true, 16);
+  // THEN without the reset the filter still lags (constant Q) and with it the
+  // velocity is the new one within 0.3 m/s
+  EXPECT_EQ(lag.maneuvers, 0u);
+  EXPECT_GE(fast.maneuvers, 1u);
+  EXPECT_GT(lag.vy_after, -1.5);
+  EXPECT_NEAR(fast.vy_after, -2.0, 0.3);
+}
+
+TEST(PerceptionKalman, CovarianceResetKeepsTheLargerPositionUncertainty) {
+  // GIVEN a filter with a hand-set P
+  ConstantVelocityKf kf;
+  Mat6 p = Mat6::Identity() * 0.5;
+  p(0, 3) = p(3, 0) = 0.1;
+  kf.init(Vec6::Zero(), p);
+  Mat6 p0 = Mat6::Zero();
+  p0.diagonal() << 0.01, 0.01, 0.01, 1.0, 1.0, 0.01;
+  // WHEN reset
+  kf.reset_covariance(p0);
+  // THEN P = p0 with the position block old + p0's, no cross terms
+  Mat6 want = p0;
+  want.block<3, 3>(0, 0) = p.block<3, 3>(0, 0) + p0.block<3, 3>(0, 0);
+  EXPECT_NEAR((kf.P() - want).norm(), 0.0, 1e-12);
+}
+
+TEST(PerceptionEstimator, DynamicReleaseReturnsAStoppedObstacleToTheMap) {
+  for (const int release : {0, 3}) {
+    // GIVEN a face moving at 1 m/s for 1 s, then standing still for 1 s
+    PerceptionParams p = paper();
+    p.dynamic_release = release;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    bool was_dynamic = false;
+    for (int k = 0; k <= 60; ++k) {
+      const double t = k * kFrame;
+      per.process(face_at(t, -0.5 + std::min(t, 1.0)), cam, intrinsics());
+      if (k == 30) was_dynamic = any_dynamic(per.obstacles());
+    }
+    EXPECT_TRUE(was_dynamic) << release;
+    if (release == 0) {
+      // THEN without release it stays dynamic while tracked (sticky)
+      EXPECT_TRUE(any_dynamic(per.obstacles()));
+      EXPECT_EQ(per.tracker().counters().dropped_static, 0u);
+    } else {
+      // THEN with it, release static observations make it static, and the S_c rule
+      // drops the filter (without a map the cluster then starts new tracks that are
+      // dropped by S_c in turn)
+      EXPECT_FALSE(any_dynamic(per.obstacles()));
+      EXPECT_GE(per.tracker().counters().dropped_static, 1u);
+    }
+  }
+}
+
+TEST(PerceptionEstimator, SeenThroughCoastingTrackIsDeletedAnOccludedOneCoasts) {
+  for (const bool occluded : {false, true}) {
+    // GIVEN a dynamic face that vanishes at frame 30, in plain view, or behind a
+    // nearer wall that appears at the same time (it may still be there)
+    PerceptionParams p = paper();
+    p.coast_clear_misses = 3;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    for (int k = 0; k < 30; ++k) per.process(face_at(k * kFrame, -0.5 + k * kFrame), cam, intrinsics());
+    ASSERT_TRUE(any_dynamic(per.obstacles()));
+    for (int k = 30; k < 34; ++k) {
+      std::vector<PointRGB> pts;
+      if (occluded) add_front_face(pts, 2.5, 0.5, 1.0, 1.2, 0.8, 0.05, 60, 60, 60);
+      per.process(cloud_at(k * kFrame, pts), cam, intrinsics());
+    }
+    if (!occluded) {
+      // THEN after 3 frames of nothing where it should be, it is gone (before t_kf)
+      EXPECT_FALSE(any_dynamic(per.obstacles()));
+      EXPECT_EQ(per.tracker().counters().deleted_seen_through, 1u);
+    } else {
+      // THEN behind the wall it coasts on (t_kf applies)
+      EXPECT_TRUE(any_dynamic(per.obstacles()));
+      EXPECT_EQ(per.tracker().counters().deleted_seen_through, 0u);
+    }
+  }
+}
+
+TEST(PerceptionParams, TrackPointBearingIsReadAndABadValueNamesTheKey) {
+  {
+    auto r = runtime::ParamReader::from_string("track_point_bearing: middle\n", "t.yaml");
+    PerceptionParams p;
+    read(r, p);
+    EXPECT_EQ(p.track_point_bearing, TrackPointBearing::kMiddle);
+    EXPECT_STREQ(to_string(p.track_point_bearing), "middle");
+  }
+  auto r = runtime::ParamReader::from_string("track_point_bearing: sideways\n", "t.yaml");
+  PerceptionParams p;
+  try {
+    read(r, p);
+    FAIL() << "no error";
+  } catch (const runtime::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("track_point_bearing"), std::string::npos) << e.what();
+  }
+}
