@@ -6,6 +6,10 @@
 // stops every process (SIGTERM, then SIGKILL), and writes DIR/report.json,
 // DIR/report.md, CSV series and pictures (DESIGN.md 5-7).
 //
+// Several hosts: `--dds-profile udp` (or discovery_client) for every process, and
+// `--wrap COMPONENT=PREFIX` to start a component under a command that execs it
+// elsewhere, e.g. `--wrap planner='ip netns exec hostB'` (tests/integration/netns.sh).
+//
 // Exit 0: the run reached its end (mission flown, or the scenario's duration
 // elapsed: report.json "completed" says which). Exit 1: a process died, the sim
 // stalled, or the run could not start. Exit 2: bad usage or a bad scenario.
@@ -17,6 +21,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "Clock.h"
@@ -69,6 +74,17 @@ struct Recorder {
   explicit Recorder(const evaluator::EvaluatorParams& p) : eval(p) {}
 };
 
+/// The first executable called name in $PATH ("" when none).
+std::string find_in_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "/usr/sbin:/usr/bin:/sbin:/bin");
+  for (std::string d; std::getline(dirs, d, ':');) {
+    const fs::path c = fs::path(d.empty() ? "." : d) / name;
+    if (access(c.c_str(), X_OK) == 0) return c.string();
+  }
+  return "";
+}
+
 evaluator::GroundTruthFrame to_gt(const msg::GroundTruth& m) {
   evaluator::GroundTruthFrame f;
   f.stamp = convert::from_msg(m.header().stamp());
@@ -106,6 +122,8 @@ int main(int argc, char** argv) {
   double stall_timeout_s = 20;
   double start_timeout_s = 60;
   std::string log_level = "info";
+  std::string dds_profile = "loopback";
+  std::vector<std::string> wraps;
   CLI::App app{"dynavoid-run: fly a scenario through dynavoid-sim and every component, "
                "as separate processes, and write a report"};
   app.add_option("scenario", scenario_path, "scenario YAML (config/scenarios/*.yaml)")
@@ -120,11 +138,19 @@ int main(int argc, char** argv) {
   app.add_option("--stall-timeout", stall_timeout_s,
                  "s of wall time without sim progress before the run is abandoned");
   app.add_option("--log-level", log_level, "log level of every process");
+  app.add_option("--dds-profile", dds_profile,
+                 "DDS participant profile of every process (loopback; udp or discovery_client "
+                 "when components run on several hosts)");
+  app.add_option("--wrap", wraps,
+                 "COMPONENT=PREFIX: start that component as PREFIX BINARY ARGS..., e.g. "
+                 "planner='ip netns exec hostB'; PREFIX must exec the binary, not fork it "
+                 "(repeatable)");
   if (int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   setup_logging("dynavoid-run", log_level);
 
   // --- scenario, overrides -----------------------------------------------------
   std::map<std::string, std::vector<std::string>> component_sets;
+  std::map<std::string, std::vector<std::string>> component_wraps;  // command prefixes
   YAML::Node scenario_yaml;
   sim::Scenario scenario;
   try {
@@ -141,6 +167,21 @@ int main(int argc, char** argv) {
         component_sets[comp].push_back(s.substr(dot + 1));
       } else {
         throw ConfigError("--set", s, "unknown component '" + comp + "'");
+      }
+    }
+    for (const auto& w : wraps) {
+      const auto eq = w.find('=');
+      const std::string comp = w.substr(0, eq);
+      if (eq == std::string::npos || std::find(kComponents.begin(), kComponents.end(), comp) == kComponents.end())
+        throw ConfigError("--wrap", w, "expected COMPONENT=PREFIX with COMPONENT one of sim, camera, "
+                                       "egomotion, perception, planner, bridge");
+      std::istringstream words(w.substr(eq + 1));
+      for (std::string word; words >> word;) component_wraps[comp].push_back(word);
+      if (component_wraps[comp].empty()) throw ConfigError("--wrap", w, "empty prefix");
+      std::string& exe = component_wraps[comp].front();
+      if (exe.find('/') == std::string::npos) {
+        exe = find_in_path(exe);
+        if (exe.empty()) throw ConfigError("--wrap", w, "'" + component_wraps[comp].front() + "' not in PATH");
       }
     }
     std::stringstream ss;
@@ -189,7 +230,7 @@ int main(int argc, char** argv) {
   ParticipantOptions po;
   po.domain = domain;
   po.name = "dynavoid-run";
-  po.profile = "loopback";
+  po.profile = dds_profile;
   std::unique_ptr<Participant> participant;
   try {
     participant = std::make_unique<Participant>(po);
@@ -270,10 +311,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> names = {"sim", "bridge", "planner"};
   if (!oracle) names = {"sim", "camera", "egomotion", "perception", "planner", "bridge"};
   std::vector<std::unique_ptr<Process>> procs;
+  std::vector<std::string> proc_names;
   auto start = [&](const std::string& comp) {
     const std::string bin = (exe_dir / ("dynavoid-" + comp)).string();
-    std::vector<std::string> args = {bin, "--domain", std::to_string(domain), "--dds-profile",
-                                     "loopback", "--log-level", log_level};
+    std::vector<std::string> args = component_wraps[comp];
+    for (const auto& a : {bin, std::string("--domain"), std::to_string(domain), std::string("--dds-profile"),
+                          dds_profile, std::string("--log-level"), log_level})
+      args.push_back(a);
     const fs::path cfg = fs::path(config_dir) / (comp + ".yaml");
     if (fs::exists(cfg)) {
       args.push_back("--config");
@@ -324,8 +368,9 @@ int main(int argc, char** argv) {
       args.push_back(s);
     }
     auto p = std::make_unique<Process>(args, (fs::path(out_dir) / "logs" / (comp + ".log")).string());
-    if (!p->started()) spdlog::error("cannot start {}", bin);
+    if (!p->started()) spdlog::error("cannot start {}", args.front());
     procs.push_back(std::move(p));
+    proc_names.push_back("dynavoid-" + comp);  // not Process::name(): a wrapper's
   };
   spdlog::info("scenario {} ({}), domain {}, output {}", scenario.name,
                oracle ? "oracle perception" : "full pipeline", domain, out_dir);
@@ -343,9 +388,9 @@ int main(int argc, char** argv) {
   double mission_start = 0;
   loop.on_pass([&] {
     const auto now = std::chrono::steady_clock::now();
-    for (auto& p : procs) {
-      if (!p->running()) {
-        failure = p->name() + " died (" + p->describe_exit() + "), see " + out_dir + "/logs/";
+    for (std::size_t i = 0; i < procs.size(); ++i) {
+      if (!procs[i]->running()) {
+        failure = proc_names[i] + " died (" + procs[i]->describe_exit() + "), see " + out_dir + "/logs/";
         loop.stop();
         return;
       }
@@ -419,11 +464,11 @@ int main(int argc, char** argv) {
 
   // --- stop ------------------------------------------------------------------
   for (auto it = procs.rbegin(); it != procs.rend(); ++it) (*it)->stop(5000ms);
-  for (const auto& p : procs) {
+  for (std::size_t i = 0; i < procs.size(); ++i) {
     evaluator::ProcessStats s;
-    s.cpu_s = p->cpu_s();
-    s.max_rss_mb = p->max_rss_mb();
-    rec.eval.set_process_stats(p->name(), s);
+    s.cpu_s = procs[i]->cpu_s();
+    s.max_rss_mb = procs[i]->max_rss_mb();
+    rec.eval.set_process_stats(proc_names[i], s);
   }
   evaluator::RunInfo info;
   info.scenario = scenario.name;

@@ -299,6 +299,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   fdds::TypeSupport ts(new types::DynamicPubSubType(dyn));
+  ts->auto_fill_type_information(false);  // as dynavoid's nodes (runtime dds.cpp): Cyclone-safe
   ts.register_type(p);
   fdds::Topic* t = p->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
   fdds::Subscriber* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -316,6 +317,7 @@ int main(int argc, char** argv) {
     const types::TypeIdentifier* cid = tof->get_type_identifier_trying_complete("dynavoid::msg::Clock");
     clock_type = tof->build_dynamic_type("dynavoid::msg::Clock", cid, tof->get_type_object(cid));
     fdds::TypeSupport cts(new types::DynamicPubSubType(clock_type));
+    cts->auto_fill_type_information(false);
     cts.register_type(p);
     fdds::Topic* ct = p->create_topic("clock", "dynavoid::msg::Clock", fdds::TOPIC_QOS_DEFAULT);
     clock_r = sub->create_datareader(ct, dynavoid::runtime::reader_qos(dynavoid::runtime::Qos::kClock));

@@ -156,6 +156,10 @@ dds::Topic* Participant::topic(const std::string& name, dds::TypeSupport type) {
   }
   const std::string type_name = type.get_type_name();
   if (!participant_->find_type(type_name)) {
+    // Discovery carries the TypeObject inline (Fast DDS peers and Fast DDS Spy build
+    // the dynamic type from it) but not Fast DDS 2.9's TYPE_INFORMATION (PID 0x75):
+    // its pre-standard encoding makes Cyclone DDS drop every endpoint that sends it.
+    type->auto_fill_type_information(false);
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("cannot register type " + type_name);
   }

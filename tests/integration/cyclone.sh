@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Cyclone DDS reads dynavoid: cyclone_sub (built with idlc -t from idl/) subscribes
+# to dynavoid/vehicle_state and dynavoid/obstacles while dynavoid-run flies
+# smoke.yaml with oracle perception (Fast DDS sim + planner + bridge) on DOMAIN,
+# and checks every sample against the scenario.
+#   cyclone.sh SOURCE_DIR BIN_DIR CYCLONE_SUB DOMAIN
+set -uo pipefail
+src=$1 bin=$2 sub=$3 domain=$4
+tmp=$(mktemp -d)
+run_pid=
+cleanup() {
+  [ -n "$run_pid" ] && kill "$run_pid" 2>/dev/null && wait "$run_pid" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+# dynavoid-run's processes use the `loopback` profile (UDP on 127.0.0.1 besides
+# shared memory): Cyclone joins them there, multicast discovery on lo.
+export CYCLONEDDS_URI='<CycloneDDS><Domain Id="any"><General><Interfaces>
+  <NetworkInterface address="127.0.0.1" multicast="true"/></Interfaces></General></Domain></CycloneDDS>'
+
+"$sub" "$domain" 60 200 20 3.0 > "$tmp/sub.log" 2>&1 &
+sub_pid=$!
+"$bin/dynavoid-run" "$src/config/scenarios/smoke.yaml" --out "$tmp/run" --domain "$domain" \
+  --set scenario.perception=oracle > "$tmp/run.log" 2>&1 &
+run_pid=$!
+wait $sub_pid
+sub_rc=$?
+cat "$tmp/sub.log"
+kill -INT $run_pid 2>/dev/null
+wait $run_pid
+run_pid=
+if [ $sub_rc -ne 0 ]; then
+  tail -5 "$tmp/run.log"
+  echo "FAIL: the Cyclone subscriber exited $sub_rc"
+  exit 1
+fi
+echo "cyclone: vehicle_state and obstacles from Fast DDS read intact"

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# dynavoid-spy against a real run: dynavoid-run flies smoke.yaml with the sim's
+# oracle perception (sim + planner + bridge) on domain 61, there and back until the
+# scenario's duration, and the spy's list, echo, hz and latency must show what that
+# run publishes.   spy.sh SOURCE_DIR BIN_DIR
+set -uo pipefail
+src=$1 bin=$2
+domain=61
+tmp=$(mktemp -d)
+run_pid=
+cleanup() {
+  [ -n "$run_pid" ] && kill "$run_pid" 2>/dev/null && wait "$run_pid" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+spy() { "$bin/dynavoid-spy" "$@" --domain $domain --dds-profile loopback; }
+
+"$bin/dynavoid-run" "$src/config/scenarios/smoke.yaml" --out "$tmp/run" --domain $domain \
+  --set scenario.perception=oracle --set scenario.duration_s=25 \
+  --set 'scenario.mission.waypoints=[[7,0,1.2],[0,0,1.2]]' --set scenario.mission.repeat=3 \
+  > "$tmp/run.log" 2>&1 &
+run_pid=$!
+for _ in $(seq 1 120); do
+  grep -q "processes up" "$tmp/run.log" && break
+  kill -0 $run_pid 2>/dev/null || break
+  sleep 0.5
+done
+grep -q "processes up" "$tmp/run.log" || { cat "$tmp/run.log"; echo "FAIL: the run did not come up"; exit 1; }
+
+# --- echo: fields by name, plausible values (obstacles first: at the start the
+# camera looks along +x and sees both of smoke.yaml's obstacles) ----------------
+spy echo dynavoid/obstacles --count 30 --wait 5 > "$tmp/obstacles.txt"
+head -24 "$tmp/obstacles.txt"
+[ "$(grep -c '^--- dynavoid/obstacles #' "$tmp/obstacles.txt")" -eq 30 ] || fail "echo obstacles: not 30 samples"
+grep -q '^count: 2$' "$tmp/obstacles.txt" || fail "echo obstacles: count 2 (both obstacles in view at the start) never seen"
+# smoke.yaml's static box: centre (3.5, 1.8, 1), box (3, 1.3, 0)-(4, 2.3, 2); the
+# ellipsoid moves along y at x = 5, z = 0.9.
+grep -Eq '^position: \[(.*, )?3\.5, 1\.8, 1(, |\])' "$tmp/obstacles.txt" || fail "echo obstacles: box centre (3.5, 1.8, 1) not printed"
+grep -Eq '^aabb_min: \[(.*, )?3, 1\.3, 0(, |\])' "$tmp/obstacles.txt" || fail "echo obstacles: box aabb_min (3, 1.3, 0) not printed"
+grep -Eq '^position: \[(.*, )?5, -?[0-9.e-]+, 0\.9(, |\])' "$tmp/obstacles.txt" || fail "echo obstacles: ellipsoid at x=5, z=0.9 not printed"
+grep -Eq '^t_gap: nan$' "$tmp/obstacles.txt" || fail "echo obstacles: oracle t_gap should print nan"
+
+# --- list: participants, topics, types, writer counts ---------------------------
+spy list --wait 3 > "$tmp/list.txt"
+cat "$tmp/list.txt"
+for p in dynavoid-sim dynavoid-planner dynavoid-bridge dynavoid-run; do
+  grep -qx "  $p" "$tmp/list.txt" || fail "list: participant $p missing"
+done
+# topic type writers (first writer's name)
+while read -r topic type writers who; do
+  grep -Eq "^$topic +$type +$writers +[0-9]+ +$who" "$tmp/list.txt" ||
+    fail "list: expected '$topic $type $writers writer(s) by $who'"
+done <<EOF
+dynavoid/vehicle_state dynavoid::msg::VehicleState 1 dynavoid-bridge
+dynavoid/obstacles dynavoid::msg::ObstacleArray 1 dynavoid-sim
+dynavoid/trajectory dynavoid::msg::MotionPrimitive 1 dynavoid-planner
+dynavoid/goal dynavoid::msg::Goal 1 dynavoid-run
+clock dynavoid::msg::Clock 1 dynavoid-sim
+sim/ground_truth dynavoid::msg::GroundTruth 1 dynavoid-sim
+rt/fmu/out/vehicle_odometry px4_msgs::msg::dds_::VehicleOdometry_ 1 dynavoid-sim
+rt/fmu/in/trajectory_setpoint px4_msgs::msg::dds_::TrajectorySetpoint_ 1 dynavoid-bridge
+EOF
+grep -Eq "^dynavoid/diagnostics +dynavoid::msg::Diagnostics +3 " "$tmp/list.txt" ||
+  fail "list: dynavoid/diagnostics should have 3 writers (sim, planner, bridge)"
+
+spy echo dynavoid/vehicle_state --count 3 --wait 5 > "$tmp/state.txt"
+head -40 "$tmp/state.txt"
+[ "$(grep -c '^--- dynavoid/vehicle_state #' "$tmp/state.txt")" -eq 3 ] || fail "echo vehicle_state: not 3 samples"
+grep -q '^  frame_id: "E"$' "$tmp/state.txt" || fail "echo vehicle_state: header.frame_id \"E\" missing"
+grep -Eq '^armed: (true|false)$' "$tmp/state.txt" || fail "echo vehicle_state: armed missing"
+# position inside the smoke flight volume, orientation a unit quaternion
+awk -F'[][,]' '
+  /^position: / { n++; if (!($2 > -1 && $2 < 8 && $3 > -2.5 && $3 < 2.5 && $4 > 0.2 && $4 < 2.5)) bad++ }
+  /^orientation: / { q = $2*$2 + $3*$3 + $4*$4 + $5*$5; if (q < 0.999999 || q > 1.000001) bad++ }
+  END { exit !(n == 3 && bad == 0) }' "$tmp/state.txt" ||
+  fail "echo vehicle_state: position outside the flight volume or orientation not unit"
+
+# --- hz: the sim's odometry is configured at 100 Hz (config/sim.yaml odometry_hz) --
+spy hz rt/fmu/out/vehicle_odometry --duration 4 > "$tmp/hz.txt"
+cat "$tmp/hz.txt"
+awk '/ Hz / { print $2 }' "$tmp/hz.txt" | sort -g | awk '{ r[n++] = $1 } END {
+    if (n < 2) exit 1
+    m = r[int(n / 2)]; print "median " m " Hz"; exit !(m > 70 && m < 130) }' ||
+  fail "hz: vehicle_odometry median rate not within 70-130 Hz of the configured 100 Hz"
+
+# --- latency: header.stamp against the sim clock ----------------------------------
+spy latency dynavoid/vehicle_state --use-sim-time --duration 4 > "$tmp/latency.txt"
+cat "$tmp/latency.txt"
+awk '/latency p50/ { n++; p50 = $4; p99 = $7; k = $10
+       if (!(p50 > -50 && p50 < 100 && p99 >= p50 && p99 < 500 && k > 10)) bad++ }
+     END { exit !(n >= 2 && bad == 0) }' "$tmp/latency.txt" ||
+  fail "latency: expected at least 2 lines of 'latency p50 X ms p99 Y ms over N samples' with -50 < X < 100, N > 10"
+
+wait $run_pid
+rc=$?
+run_pid=
+tail -3 "$tmp/run.log"
+[ $rc -eq 0 ] || fail "dynavoid-run exited $rc"
+if [ $fails -gt 0 ]; then
+  echo "$fails check(s) failed"
+  exit 1
+fi
+echo "spy: list, echo, hz, latency all as expected"
