@@ -32,6 +32,11 @@ for p in libfastrtps libfastcdr libnlopt libyaml-cpp libspdlog libsystemd0 fastd
   echo "$depends" | grep -Eq "(^|, )$p[0-9.a-z-]*( \(|,|$)" || fail "Depends lacks $p"
 done
 
+# apt would install it here: every dependency is a Debian 12 package (installed by
+# scripts/setup.sh), nothing conflicts.
+apt-get install -s "$deb" > "$tmp/apt.log" 2>&1 && grep -q '^Inst dynavoid ' "$tmp/apt.log" ||
+  { cat "$tmp/apt.log"; fail "apt-get install -s cannot install the package"; }
+
 # Binaries, in usr/bin, runnable from the unpacked root against the system's libraries.
 for b in "$@"; do
   if [ ! -x "$root/usr/bin/$b" ]; then
