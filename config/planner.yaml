@@ -19,7 +19,10 @@ state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, b
 goal_tolerance: 0.3         # m, goal reached (hover) within this distance
 approach_decel: 3.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
 escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside
-z_min: 0.3                  # m, proposals aiming below this altitude within the horizon are rejected
+z_min: 0.6                  # m, altitude band: proposals whose transition (eq. 16-17) or horizon goes below are rejected
+z_max: 1.0e9                # m, ... above (extension; no ceiling by default: 3.0 gave more collisions in crossing-20)
+proposals_from_current: true  # also project the current relative velocity v̂_n - v_obs (the paper's v_rel)
+current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_des| (eq. 14 from the current velocity)
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
@@ -32,6 +35,7 @@ solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   t_v_max: 5.0              # s, upper bound of t_v
   speed_margin: 0.05        # speed along the jerk phase <= v_max (1 + margin) (extension)
   settle_dv: 0.2            # m/s, |a_end| <= sqrt(2 j_max settle_dv) = 2.83 m/s^2: overshoot bound of v_des (extension); 0: off
+  settle_adaptive: false    # true: the bound grows with |dv| (min(a_max, max(sqrt(2 j_max |dv|), |a_n| + a_max/4))): faster, but crossing-20 (oracle, 60 seeds, planner_sim_loop) had 11.4 collisions a run against 8.6 and max speed 4.5 m/s
 frontend:                   # waypoint front-end: angular search over static obstacles
   enabled: true             # false: w_p is always the mission goal
   lookahead_m: 6.0          # m, tested segment length / distance of w_p

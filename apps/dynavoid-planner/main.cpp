@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
       out.solver_fallback(res.fallback_used);
       convert::to_msg(state->stamp, out.state_stamp());
       convert::to_msg(obstacles.stamp, out.obstacles_stamp());
+      convert::to_msg(ctx.clock().now_s(), out.publish_stamp());
       traj_w.write(out);
     };
 

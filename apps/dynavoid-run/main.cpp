@@ -280,13 +280,15 @@ int main(int argc, char** argv) {
         rec.eval.add_timing_ms("planner", 1e3 * m.planner_time());
         rec.eval.add_timing_ms("t_opt", 1e3 * m.solver_time());
         const double obs_stamp = convert::from_msg(m.obstacles_stamp());
-        // e2e: trajectory publish time - the stamp of the camera frame it used, for
+        // e2e: trajectory publish time (publish_stamp, the planner's clock when it
+        // wrote the sample; header.stamp is the compensated t0) - the stamp of the
+        // camera frame it used, for
         // the first trajectory computed from each frame (the planner also re-plans
         // at 50 Hz from state updates with the same obstacles: those measure the
         // frame's age, not the pipeline's latency).
         if (!oracle && obs_stamp > last_e2e_obstacles_stamp) {
           last_e2e_obstacles_stamp = obs_stamp;
-          rec.eval.add_e2e_latency_ms(1e3 * (convert::from_msg(m.header().stamp()) - obs_stamp));
+          rec.eval.add_e2e_latency_ms(1e3 * (convert::from_msg(m.publish_stamp()) - obs_stamp));
         }
         ++rec.trajectories;
       });

@@ -19,3 +19,14 @@ if(TARGET dynavoid_sim_core AND TARGET dynavoid_bridge_core AND TARGET dynavoid_
   target_compile_definitions(planner_sim_loop PRIVATE DYNAVOID_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   dynavoid_warnings(planner_sim_loop)
 endif()
+if(TARGET planner_sim_loop)
+  # Exit 0 = the mission completed without a collision (oracle obstacles).
+  foreach(scen smoke system-demo)
+    add_test(NAME PlannerSimLoop.${scen}
+             COMMAND planner_sim_loop ${PROJECT_SOURCE_DIR}/config/scenarios/${scen}.yaml)
+    set_tests_properties(PlannerSimLoop.${scen} PROPERTIES TIMEOUT 120)
+  endforeach()
+  # A bad value exits 2 naming the key.
+  add_test(NAME PlannerSimLoop.bad_config
+           COMMAND sh -c "out=$($<TARGET_FILE:planner_sim_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/smoke.yaml --set planner.v_max=-1 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'planner.yaml:v_max'")
+endif()

@@ -117,11 +117,12 @@ struct Options {
   std::string scenario, config_dir = DYNAVOID_CONFIG_DIR;
   std::map<std::string, std::vector<std::string>> sets;  // component -> key=value
   bool trace = false;
+  std::string log;  // CSV of every planning step
 };
 
 int usage(const char* why) {
   std::fprintf(stderr, "planner_sim_loop: %s\nusage: planner_sim_loop SCENARIO.yaml [--config-dir DIR] "
-                       "[--set C.key=value]... [--trace]\n", why);
+                       "[--set C.key=value]... [--trace] [--log FILE.csv]\n", why);
   return 2;
 }
 
@@ -139,6 +140,8 @@ int main(int argc, char** argv) {
       if (dot == std::string::npos || s.find('=') == std::string::npos || s.find('=') < dot)
         return usage(("--set needs C.key=value: " + s).c_str());
       opt.sets[s.substr(0, dot)].push_back(s.substr(dot + 1));
+    } else if (a == "--log" && i + 1 < argc) {
+      opt.log = argv[++i];
     } else if (a == "--trace") {
       opt.trace = true;
     } else if (!a.empty() && a[0] != '-' && opt.scenario.empty()) {
@@ -217,6 +220,12 @@ int main(int argc, char** argv) {
   double t_first = -1, max_speed = 0;
   std::uint64_t steps = 0, unsafe = 0, no_safe = 0, fallbacks = 0;
   planner::PlanResult last_plan;
+  double track_sum = 0, track_v_sum = 0, track_max = 0;
+  long track_n = 0;
+  std::map<std::uint32_t, TimeS> known_since;  // id -> start of its continuous presence in the oracle set
+  std::FILE* log = opt.log.empty() ? nullptr : std::fopen(opt.log.c_str(), "w");
+  if (log)
+    std::fprintf(log, "t,x,y,z,vx,vy,vz,status,vdx,vdy,vdz,wpx,wpy,wpz,considered,dropped,t_v,yaw,collisions\n");
 
   auto plan = [&](TimeS now) {
     if (auto step = session.plan(now)) {
@@ -227,6 +236,15 @@ int main(int argc, char** argv) {
       no_safe += step->result.status == planner::PlanStatus::kNoSafeVelocity;
       fallbacks += step->result.fallback_used;
       last_plan = step->result;
+      if (log) {
+        const auto& r = step->result;
+        const VehicleState tr = simulator.true_state();
+        std::fprintf(log, "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%d,%.3f,%.3f,%zu\n", now,
+                     tr.p.x(), tr.p.y(), tr.p.z(), tr.v.x(), tr.v.y(), tr.v.z(), planner::to_string(r.status),
+                     r.v_des.x(), r.v_des.y(), r.v_des.z(), r.waypoint.x(), r.waypoint.y(), r.waypoint.z(),
+                     r.obstacles_considered, r.obstacles_dropped, r.primitive.t_v, r.primitive.yaw,
+                     simulator.collisions().size());
+      }
     }
   };
 
@@ -256,6 +274,12 @@ int main(int argc, char** argv) {
       }
     }
     if (out.frame) {
+      std::map<std::uint32_t, TimeS> still;
+      for (const auto& o : simulator.oracle().obstacles) {
+        const auto it = known_since.find(o.id);
+        still[o.id] = it == known_since.end() ? now : it->second;
+      }
+      known_since.swap(still);
       session.on_obstacles(simulator.oracle());
       plan(now);
     }
@@ -284,6 +308,12 @@ int main(int argc, char** argv) {
     const VehicleState truth = simulator.true_state();
     if (have_traj) {
       if (t_first < 0) t_first = now;
+      const KinematicState ref = sample(traj, now);
+      const double e = (ref.p - truth.p).norm(), ev = (ref.v - truth.v).norm();
+      track_sum += e;
+      track_v_sum += ev;
+      track_max = std::max(track_max, e);
+      ++track_n;
       flight.add_sample({now, truth.p, truth.v, truth.a});
       max_speed = std::max(max_speed, truth.v.norm());
     }
@@ -292,23 +322,35 @@ int main(int argc, char** argv) {
     if (opt.trace && simulator.collisions().size() > last_collisions) {
       const auto& c = simulator.collisions().back();
       const auto& P = session.planner().prepared_obstacles();
-      std::printf("collision t=%.2f id=%u p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "
-                  "considered=%d dropped=%d prepared=%zu\n",
-                  c.t, c.obstacle_id, truth.p.x(), truth.p.y(), truth.p.z(), truth.v.x(), truth.v.y(),
+      Eigen::Vector3d rel = Eigen::Vector3d::Constant(NAN), vo = rel;
+      for (const auto& o : simulator.ground_truth().obstacles)
+        if (o.id == c.obstacle_id) {
+          rel = o.centroid - truth.p;
+          vo = o.velocity;
+        }
+      const auto ks = known_since.find(c.obstacle_id);
+      const double known_for = ks == known_since.end() ? -1.0 : now - ks->second;
+      std::printf("collision t=%.2f id=%u known_for=%.2f rel=(%.2f,%.2f,%.2f) v_obs=(%.2f,%.2f) yaw=%.0f "
+                  "p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "
+                  "considered=%d dropped=%d prepared=%zu\n", c.t, c.obstacle_id, known_for, rel.x(),
+                  rel.y(), rel.z(), vo.x(), vo.y(), simulator.vehicle().yaw * 180 / M_PI,
+                  truth.p.x(), truth.p.y(), truth.p.z(), truth.v.x(), truth.v.y(),
                   truth.v.z(), planner::to_string(last_plan.status), last_plan.v_des.x(), last_plan.v_des.y(),
                   last_plan.v_des.z(), last_plan.obstacles_considered, last_plan.obstacles_dropped, P.size());
     }
     last_collisions = simulator.collisions().size();
   }
+  if (log) std::fclose(log);
   const auto fs = flight.compute(t_first, reached.empty() ? std::nullopt : std::optional<TimeS>(reached.back().t), reached);
   const bool completed = judged >= n_wp;
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
-              "fallbacks=%llu\n",
+              "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(unsafe), static_cast<unsigned long long>(no_safe),
-              static_cast<unsigned long long>(fallbacks));
+              static_cast<unsigned long long>(fallbacks), track_sum / std::max(1L, track_n), track_max,
+              track_v_sum / std::max(1L, track_n));
   return completed && simulator.collisions().empty() ? 0 : 1;
 }

@@ -162,6 +162,10 @@ PlannerParams loop_params() {
   if (const char* e = std::getenv("PL_SETTLE")) p.solver.settle_dv = std::atof(e);
   if (const char* e = std::getenv("PL_JMAX")) p.j_max = std::atof(e);
   if (const char* e = std::getenv("PL_HORIZON")) p.collision_horizon_s = std::atof(e);
+  if (const char* e = std::getenv("PL_CURRENT_W")) p.current_velocity_weight = std::atof(e);
+  if (const char* e = std::getenv("PL_FROM_CURRENT")) p.proposals_from_current = std::atoi(e) != 0;
+  if (const char* e = std::getenv("PL_SETTLE_ADAPTIVE")) p.solver.settle_adaptive = std::atoi(e) != 0;
+  if (const char* e = std::getenv("PL_ZMIN")) p.z_min = std::atof(e);
   return p;
 }
 

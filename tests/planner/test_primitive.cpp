@@ -96,3 +96,31 @@ TEST(PlannerPrimitive, FallbackWhenConstraintsCannotHold) {
   EXPECT_TRUE(std::isfinite(sol.primitive.t_v));
   EXPECT_GT(sol.primitive.t_v, 0);
 }
+
+TEST(PlannerPrimitive, OpposingAccelerationIsReversedQuickly) {
+  // GIVEN a vehicle accelerating forward at 2 m/s^2 at 3.11 m/s that must slow and turn
+  // to (2.12, 0.9, 0.05) (a crosser appeared): dv = (-0.99, 0.9, 0.05), |dv| = 1.34
+  PlannerParams fixed;  // the default: |a_{n+1}| <= sqrt(2 * 20 * 0.2) = 2.83
+  PlannerParams adaptive;  // bound min(6, max(2.83, sqrt(40 * 1.34), 2 + 1.5)) = 6
+  adaptive.solver.settle_adaptive = true;
+  PrimitiveStart st;
+  st.p = Vector3d(1.16, 0, 1.2);
+  st.v = Vector3d(3.11, 0, 0);
+  st.a = Vector3d(2, 0, 0);
+  const Vector3d v_des(2.12, 0.9, 0.05), w_p(20, 0, 1.2);
+  PrimitiveSolver slow(fixed), fast(adaptive);
+  const auto a = slow.solve(st, v_des, w_p);
+  const auto b = fast.solve(st, v_des, w_p);
+  // THEN the fixed bound only holds for t_v >= 2.6 s (a_{n+1} = 2 dv / t_v - a_n tends to
+  // -a_n): a jerk of under 2 m/s^3 that keeps the vehicle accelerating forward for 1 s,
+  EXPECT_GT(a.primitive.t_v, 2.5);
+  EXPECT_GT(a.primitive.jerk.x(), -2.5);
+  // while the adaptive bound (off by default: in closed loop it overshoots v_max, see
+  // config/planner.yaml) gives the paper's responsiveness: smallest t_v with
+  // |2 dv / t_v - a_n| <= 6 is 0.62 s (hand-computed), the forward acceleration is gone in
+  // under 0.2 s, and the primitive stays within every limit.
+  EXPECT_LT(b.primitive.t_v, 1.0);
+  EXPECT_GE(b.primitive.t_v, 0.6);
+  EXPECT_LT(st.a.x() / -b.primitive.jerk.x(), 0.2);
+  expect_within_limits(b.primitive, adaptive);
+}

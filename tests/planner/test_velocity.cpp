@@ -172,3 +172,29 @@ TEST(PlannerVelocity, InsideInflatedBoxPushesOut) {
   EXPECT_EQ(r.status, VelocityStatus::kEscaping);
   EXPECT_GE(r.v_des.y(), params.escape_speed - 1e-6);
 }
+
+TEST(PlannerVelocity, AltitudeBandRejectsProposalsThatLeaveIt) {
+  // GIVEN a wide, low slab ahead (z 1.0-2.0, inflated 0.7-2.3) and the vehicle slightly
+  // below its centre: going under it is the cheapest proposal
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  params.z_min = -100;
+  std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 3.0, 0.5))};
+  VelocityPlanner free_band(params);
+  const auto r0 = free_band.plan(input(obs, Vector3d(0, 0, 1.4)));
+  ASSERT_TRUE(r0.safe);
+  EXPECT_LT(r0.v_des.z(), 0);
+  // WHEN the band starts at 1.0 m: the dive would end below it within the horizon
+  params.z_min = 1.0;
+  VelocityPlanner band(params);
+  const auto r1 = band.plan(input(obs, Vector3d(0, 0, 1.4)));
+  // THEN the vehicle goes over instead
+  ASSERT_TRUE(r1.safe);
+  EXPECT_GT(r1.v_des.z(), 0);
+  // AND a ceiling below the slab's top leaves no vertical way: a side proposal
+  params.z_max = 2.0;
+  VelocityPlanner both(params);
+  const auto r2 = both.plan(input(obs, Vector3d(0, 0, 1.4)));
+  ASSERT_TRUE(r2.safe);
+  EXPECT_GT(std::abs(r2.v_des.y()), 0.3);
+}

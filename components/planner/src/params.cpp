@@ -41,6 +41,9 @@ Validation PlannerParams::validate() const {
   if (eta1 == 0 && eta2 == 0) return Invalid{"eta1", "eta1 and eta2 cannot both be 0"};
   if (escape_speed > v_max) return Invalid{"escape_speed", "must be <= v_max"};
   if (!std::isfinite(z_min)) return Invalid{"z_min", "must be finite"};
+  if (!(z_max > z_min)) return Invalid{"z_max", "must be > z_min"};
+  if (!(current_velocity_weight >= 0 && current_velocity_weight <= 1))
+    return Invalid{"current_velocity_weight", "must be in [0, 1]"};
   if (auto v = first_invalid({
           require_range("solver.max_evaluations", solver.max_evaluations, 1, 100000),
           require_positive("solver.max_time_s", solver.max_time_s),
@@ -89,6 +92,9 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("escape_speed", p.escape_speed);
   r.get("z_min", p.z_min);
   r.get("second_level_proposals", p.second_level_proposals);
+  r.get("z_max", p.z_max);
+  r.get("proposals_from_current", p.proposals_from_current);
+  r.get("current_velocity_weight", p.current_velocity_weight);
   r.get("yaw_min_speed", p.yaw_min_speed);
   r.get("view_half_angle_deg", p.view_half_angle_deg);
   r.get("blind_speed", p.blind_speed);
@@ -101,6 +107,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   s.get("t_v_max", p.solver.t_v_max);
   s.get("speed_margin", p.solver.speed_margin);
   s.get("settle_dv", p.solver.settle_dv);
+  s.get("settle_adaptive", p.solver.settle_adaptive);
   s.finish();
 
   runtime::ParamReader f = r.child("frontend");

@@ -26,7 +26,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
                                      const Eigen::Vector3d& v_des) const {
   const double t16 = lag_time_eq16(v_n, a_n, v_des, params_.j_max);  // eq. 16
-  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_end_max());
+  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_end_bound((v_des - v_n).norm(), a_n.norm()));
   double t = std::max(t16, std::isfinite(ta) ? ta : t16);
   return std::min(t, params_.solver.t_v_max);
 }
@@ -59,15 +59,32 @@ int VelocityPlanner::first_violated(const Eigen::Vector3d& v, int limit) const {
 
 bool VelocityPlanner::reachable(const Eigen::Vector3d& v) const {
   if (!(v.norm() <= params_.v_max * (1 + 1e-9))) return false;  // reachable set (Fig. 7)
-  if (v.z() < 0 && apex_.z() + v.z() * params_.collision_horizon_s < params_.z_min) return false;
+  // Altitude band [z_min, z_max]: along the transition to v (the lag of eq. 16-17, the
+  // same closed form as the lag compensation) and then at v over the horizon.
+  const double t_v = estimate_t_v(v_cur_, a_cur_, v);
+  const Eigen::Vector3d J = t_v > 0 ? jerk_for(v_cur_, a_cur_, v, t_v) : Eigen::Vector3d::Zero();
+  double z_lo = apex_.z(), z_hi = apex_.z();
+  for (int k = 1; k <= 4; ++k) {
+    const double z = apex_.z() + displacement_eq17(v_cur_, a_cur_, J, t_v * k / 4.0).z();
+    z_lo = std::min(z_lo, z);
+    z_hi = std::max(z_hi, z);
+  }
+  const double z_end = apex_.z() + displacement_eq17(v_cur_, a_cur_, J, t_v).z();
+  const double rest = std::max(0.0, params_.collision_horizon_s - t_v);
+  z_lo = std::min(z_lo, z_end + std::min(0.0, v.z()) * rest);
+  z_hi = std::max(z_hi, z_end + std::max(0.0, v.z()) * rest);
+  // Already outside the band: only velocities that do not make it worse.
+  if (z_lo < params_.z_min && z_lo < apex_.z() - 1e-9) return false;
+  if (z_hi > params_.z_max && z_hi > apex_.z() + 1e-9) return false;
   return true;
 }
 
-void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source,
-                                    const Eigen::Vector3d& v_ref) {
+void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source) {
   if (!reachable(v)) return;
   const int n = static_cast<int>(order_.size());
-  cands_.push_back(Candidate{v, (v - v_ref).norm(), first_violated(v, n), source});
+  const double w = params_.current_velocity_weight;
+  const double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
+  cands_.push_back(Candidate{v, cost, first_violated(v, n), source});
 }
 
 VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prime,
@@ -84,10 +101,13 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
   }
   std::array<PyramidProposal, 4> props;
   const double h = params_.collision_horizon_s;
-  // Level 1: proposals from every pyramid violated by a reference velocity.
+  // Level 1: proposals from every pyramid violated by a reference velocity: v'_des,
+  // the current v̂_n (the paper's v_rel), and the previous choice in lag iterations.
+  const Eigen::Vector3d* refs[3] = {&v_prime, params_.proposals_from_current ? &v_cur_ : nullptr, v_prev};
   for (int k = 0; k < n; ++k) {
-    for (int ref = 0; ref < (v_prev ? 2 : 1); ++ref) {
-      const Eigen::Vector3d v_rel = (ref == 0 ? v_prime : *v_prev) - vobs_[k];
+    for (const Eigen::Vector3d* ref : refs) {
+      if (!ref) continue;
+      const Eigen::Vector3d v_rel = *ref - vobs_[k];
       for (int set = 0; set < (use_shifted_ ? 2 : 1); ++set) {
         const ForbiddenPyramid& P = set == 0 ? base_[k] : shifted_[k];
         if (!P.violated(v_rel, h)) continue;
@@ -103,7 +123,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
             if (room > 0 && tang.norm() > 1e-9)
               v = along * n + tang * std::min(1.0, std::sqrt(room) / tang.norm() * (1 - 1e-9));
           }
-          add_candidate(v, k, v_prime);
+          add_candidate(v, k);
         }
       }
     }
@@ -119,7 +139,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
           base_[k].violated(v_rel, h) || !use_shifted_ ? base_[k] : shifted_[k];
       const int np = P.proposals(v_rel, props);
       const int src = std::max(k, cands_[c].source);
-      for (int i = 0; i < np; ++i) add_candidate(props[i].v_rel + vobs_[k], src, v_prime);
+      for (int i = 0; i < np; ++i) add_candidate(props[i].v_rel + vobs_[k], src);
     }
   }
   // Fewest dropped obstacles first, then the minimal acceleration cost.
@@ -154,6 +174,9 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   res.v_des_prime = d_wp > 1e-9 ? Eigen::Vector3d(in.speed * to_wp / d_wp)
                                 : Eigen::Vector3d::Zero();
   res.v_des = res.v_des_prime;
+  v_prime_ = res.v_des_prime;
+  v_cur_ = in.v_n;
+  a_cur_ = in.a_n;
 
   // Line 4: sort by distance to the inflated box.
   const double r = params_.r_safe();

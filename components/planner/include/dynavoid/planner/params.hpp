@@ -24,6 +24,7 @@ struct SolverParams {
   double t_v_max = 5.0;         ///< upper bound of t_v, s
   double speed_margin = 0.05;   ///< speed along the primitive <= v_max (1 + margin)
   double settle_dv = 0.2;       ///< m/s, overshoot bound of v_des (see a_end_max); 0: off
+  bool settle_adaptive = false; ///< end-acceleration bound grows with |dv| (see a_end_bound)
 };
 
 /// Waypoint front-end (heuristic angular search over static obstacles), YAML `frontend`.
@@ -59,8 +60,15 @@ struct PlannerParams {
   double goal_tolerance = 0.3;         ///< m, goal reached within this distance
   double approach_decel = 2.0;         ///< m/s^2, |v'_des| <= sqrt(2 a d_goal); 0 disables
   double escape_speed = 1.0;           ///< m/s, relative speed out of a box we are inside
-  double z_min = 0.3;                  ///< m, lowest altitude a proposal may aim at
+  double z_min = 0.6;                  ///< m, lowest altitude a proposal may aim at
   bool second_level_proposals = true;  ///< project a proposal onto the pyramid it violates
+  double z_max = 1e9;                  ///< m, highest altitude a proposal may aim at (extension)
+  /// The paper's v_rel is the CURRENT relative velocity v_n - v_obs (section 4.2, Fig. 7):
+  /// also project v̂_n - v_obs onto the pyramid sides, not only v'_des - v_obs.
+  bool proposals_from_current = true;
+  /// Acceleration cost of a candidate v (eq. 14 is its distance from the projected
+  /// velocity): w |v - v̂_n| + (1 - w) |v - v'_des|. 0: distance from v'_des only.
+  double current_velocity_weight = 1.0;
   double yaw_min_speed = 0.5;          ///< m/s, below this horizontal |v_des| yaw is held
   /// Blind-motion cap (extension): while the heading is more than view_half_angle_deg
   /// (horizontally) away from the direction to w_p, the camera has not looked where the
@@ -81,6 +89,19 @@ struct PlannerParams {
   /// settle_dv. settle_dv = 0 disables it (the paper: a_max only).
   double a_end_max() const {
     return solver.settle_dv > 0 ? std::min(a_max, std::sqrt(2 * j_max * solver.settle_dv)) : a_max;
+  }
+  /// The bound used for one velocity change dv = v_des - v_n from acceleration a_n
+  /// (`solver.settle_adaptive`): min(a_max, max(sqrt(2 j_max max(|dv|, settle_dv)),
+  /// |a_n| + a_max / 4)). A fixed small bound makes the change slow exactly when it is
+  /// urgent: with a_n opposing dv and |a_n| close to the bound, the smallest feasible
+  /// t_v grows without limit (a_{n+1} = 2 dv / t_v - a_n), the jerk is tiny and the
+  /// vehicle keeps accelerating the old way for seconds (seen flying into crossers at
+  /// 3.9 m/s with v_max 3). Large changes may end at up to a_max (the paper's bound);
+  /// the last settle_dv of a change still ends settle-able.
+  double a_end_bound(double dv_norm, double a_n_norm) const {
+    if (!solver.settle_adaptive) return a_end_max();
+    const double settle = std::sqrt(2 * j_max * std::max(dv_norm, solver.settle_dv));
+    return std::min(a_max, std::max({a_end_max(), settle, a_n_norm + 0.25 * a_max}));
   }
   /// r_safe = r_uav + epsilon (eq. 19).
   double r_safe() const { return r_uav + epsilon; }

@@ -111,11 +111,14 @@ class VelocityPlanner {
   int first_violated(const Eigen::Vector3d& v, int limit) const;
   bool violates(int rank, const Eigen::Vector3d& v) const;
   bool reachable(const Eigen::Vector3d& v) const;
-  void add_candidate(const Eigen::Vector3d& v, int source, const Eigen::Vector3d& v_ref);
+  void add_candidate(const Eigen::Vector3d& v, int source);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
 
   PlannerParams params_;
   Eigen::Vector3d apex_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_prime_ = Eigen::Vector3d::Zero();  // v'_des of this plan()
+  Eigen::Vector3d v_cur_ = Eigen::Vector3d::Zero();    // v̂_n of this plan()
+  Eigen::Vector3d a_cur_ = Eigen::Vector3d::Zero();    // a_n of this plan()
   std::span<const PlannerObstacle> obs_;
   std::vector<int> order_;           // rank -> input index
   std::vector<double> dist_;         // input index -> distance
