@@ -19,6 +19,7 @@ state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, b
 goal_tolerance: 0.3         # m, goal reached (hover) within this distance
 approach_decel: 3.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
 escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside
+escape_faces: 4              # an escape may leave by any of the 4 nearest faces no deeper than 2x the least + 0.1 m (1: least penetration only); 4 halved the unfinished crossing-20 runs (16 -> 8 of 40)
 z_min: 0.6                  # m, altitude band: proposals whose transition (eq. 16-17) or horizon goes below are rejected
 z_max: 1.0e9                # m, ... above (extension; no ceiling by default: 3.0 gave more collisions in crossing-20)
 proposals_from_current: true  # also project the current relative velocity v̂_n - v_obs (the paper's v_rel)

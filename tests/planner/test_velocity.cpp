@@ -198,3 +198,28 @@ TEST(PlannerVelocity, AltitudeBandRejectsProposalsThatLeaveIt) {
   ASSERT_TRUE(r2.safe);
   EXPECT_GT(std::abs(r2.v_des.y()), 0.3);
 }
+
+TEST(PlannerVelocity, EscapeMayLeaveByAnotherNearFace) {
+  // GIVEN the vehicle inside the inflated box of a crosser moving +y at 2.5 m/s, 0.15 m
+  // from the +y face (ahead of the crosser) and 0.25 m from the +x face; box inflated by
+  // r_safe = 0.3: x 2.45-3.55, y -0.55-0.55
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  const Vector3d c(3, 0, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 2.5, 0);
+  std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  // WHEN only the least-penetration face (+y) may be used: v.y >= 2.5 + 1 > v_max
+  params.escape_faces = 1;
+  VelocityPlanner one(params);
+  const auto r1 = one.plan(input(obs, Vector3d(3.3, 0.4, 1.2)));
+  EXPECT_FALSE(r1.safe);
+  EXPECT_EQ(r1.status, VelocityStatus::kNoSafeVelocity);
+  // THEN with the near faces (+y 0.15 m, +x 0.25 m <= 2 * 0.15 + 0.1) the vehicle leaves
+  // by +x at >= 1 m/s relative, within v_max: here v'_des = (3, 0, 0) itself does
+  params.escape_faces = 4;
+  VelocityPlanner four(params);
+  const auto r4 = four.plan(input(obs, Vector3d(3.3, 0.4, 1.2)));
+  ASSERT_TRUE(r4.safe);
+  EXPECT_EQ(r4.status, VelocityStatus::kFree);
+  EXPECT_GE(r4.v_des.x(), params.escape_speed - 1e-6);
+  EXPECT_LE(r4.v_des.norm(), params.v_max + 1e-9);
+}

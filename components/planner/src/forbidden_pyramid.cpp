@@ -13,21 +13,28 @@ constexpr double kPush = 1e-6;  // proposals sit this far outside their plane, m
 ForbiddenPyramid::Kind ForbiddenPyramid::build(const Eigen::Vector3d& apex,
                                                const Eigen::Vector3d& box_min,
                                                const Eigen::Vector3d& box_max,
-                                               double escape_speed) {
+                                               double escape_speed, int escape_faces) {
   apex_ = apex;
   escape_speed_ = escape_speed;
   kind_ = Kind::kInvalid;
   if (!apex.allFinite() || !box_min.allFinite() || !box_max.allFinite()) return kind_;
   if ((box_max - box_min).minCoeff() <= 0) return kind_;
 
-  // Apex inside the inflated box: escape along the face of least penetration.
+  // Apex inside the inflated box: escape along the face of least penetration (or one
+  // of the nearest faces, escape_faces > 1).
   if ((apex.array() > box_min.array()).all() && (apex.array() < box_max.array()).all()) {
-    double best = std::numeric_limits<double>::infinity();
+    std::array<std::pair<double, Eigen::Vector3d>, 6> faces;
     for (int i = 0; i < 3; ++i) {
-      const double to_max = box_max[i] - apex[i], to_min = apex[i] - box_min[i];
-      if (to_max < best) best = to_max, exit_n_ = Eigen::Vector3d::Unit(i);
-      if (to_min < best) best = to_min, exit_n_ = -Eigen::Vector3d::Unit(i);
+      faces[2 * i] = {box_max[i] - apex[i], Eigen::Vector3d::Unit(i)};
+      faces[2 * i + 1] = {apex[i] - box_min[i], -Eigen::Vector3d::Unit(i)};
     }
+    std::stable_sort(faces.begin(), faces.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    exit_n_ = faces[0].second;
+    n_exits_ = 0;
+    const int limit = std::clamp(escape_faces, 1, 4);
+    for (const auto& [depth, n] : faces)
+      if (n_exits_ < limit && (n_exits_ == 0 || depth <= 2 * faces[0].first + 0.1)) exits_[n_exits_++] = n;
     kind_ = Kind::kInside;
     return kind_;
   }
@@ -96,7 +103,9 @@ bool ForbiddenPyramid::contains(const Eigen::Vector3d& v_rel) const {
         if (n_[i].dot(v_rel) >= -1e-9) return false;
       return true;
     case Kind::kInside:
-      return v_rel.dot(exit_n_) < escape_speed_ - 1e-9;
+      for (int i = 0; i < n_exits_; ++i)
+        if (v_rel.dot(exits_[i]) >= escape_speed_ - 1e-9) return false;
+      return true;
     default:
       return false;
   }
@@ -111,10 +120,13 @@ bool ForbiddenPyramid::violated(const Eigen::Vector3d& v_rel, double horizon_s) 
 int ForbiddenPyramid::proposals(const Eigen::Vector3d& v_rel,
                                 std::array<PyramidProposal, 4>& out) const {
   if (kind_ == Kind::kInside) {
-    const double along = v_rel.dot(exit_n_);
-    out[0].v_rel = v_rel + exit_n_ * (escape_speed_ + kPush - along);
-    out[0].cost = std::abs(escape_speed_ - along);
-    return 1;
+    for (int i = 0; i < n_exits_; ++i) {
+      const double along = v_rel.dot(exits_[i]);
+      out[i].v_rel = v_rel + exits_[i] * (escape_speed_ + kPush - along);
+      out[i].cost = std::abs(escape_speed_ - along);
+      out[i].exit_normal = exits_[i];
+    }
+    return n_exits_;
   }
   if (kind_ != Kind::kPyramid) return 0;
   for (int i = 0; i < 4; ++i) {

@@ -40,6 +40,7 @@ Validation PlannerParams::validate() const {
     return v;
   if (eta1 == 0 && eta2 == 0) return Invalid{"eta1", "eta1 and eta2 cannot both be 0"};
   if (escape_speed > v_max) return Invalid{"escape_speed", "must be <= v_max"};
+  if (escape_faces < 1 || escape_faces > 4) return Invalid{"escape_faces", "must be 1-4"};
   if (!std::isfinite(z_min)) return Invalid{"z_min", "must be finite"};
   if (!(z_max > z_min)) return Invalid{"z_max", "must be > z_min"};
   if (!(current_velocity_weight >= 0 && current_velocity_weight <= 1))
@@ -90,6 +91,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("goal_tolerance", p.goal_tolerance);
   r.get("approach_decel", p.approach_decel);
   r.get("escape_speed", p.escape_speed);
+  r.get("escape_faces", p.escape_faces);
   r.get("z_min", p.z_min);
   r.get("second_level_proposals", p.second_level_proposals);
   r.get("z_max", p.z_max);

@@ -40,7 +40,7 @@ void VelocityPlanner::build_pyramids(std::vector<ForbiddenPyramid>& out,
     const PlannerObstacle& o = obs_[order_[k]];
     const Eigen::Vector3d d_obs = displacement_eq18(vobs_[k], t_shift);  // eq. 18
     out[k].build(apex, o.box_min - inflate + d_obs, o.box_max + inflate + d_obs,
-                 params_.escape_speed);
+                 params_.escape_speed, params_.escape_faces);
   }
 }
 
@@ -116,7 +116,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
           Eigen::Vector3d v = props[i].v_rel + vobs_[k];
           if (P.kind() == ForbiddenPyramid::Kind::kInside && v.norm() > params_.v_max) {
             // Escape: keep the exit component, shrink the rest to reach |v| = v_max.
-            const Eigen::Vector3d& n = P.exit_normal();
+            const Eigen::Vector3d& n = props[i].exit_normal;
             const double along = v.dot(n);
             const Eigen::Vector3d tang = v - along * n;
             const double room = params_.v_max * params_.v_max - along * along;

@@ -38,6 +38,7 @@ namespace dynavoid::planner {
 struct PyramidProposal {
   Eigen::Vector3d v_rel = Eigen::Vector3d::Zero();  ///< v_pi, relative, m/s
   double cost = 0;                                  ///< a_ci, m/s
+  Eigen::Vector3d exit_normal = Eigen::Vector3d::Zero();  ///< kInside: the face it leaves by
 };
 
 class ForbiddenPyramid {
@@ -47,8 +48,10 @@ class ForbiddenPyramid {
   /// Builds the pyramid for the INFLATED box [box_min, box_max] seen from apex.
   /// Returns kInside when the apex is inside the box (escape constraint), kInvalid for
   /// a degenerate or non-finite box.
+  /// escape_faces (1-4): how many of the nearest faces an escape may leave by (faces no
+  /// deeper than twice the least penetration + 0.1 m); 1 = the least-penetration face.
   Kind build(const Eigen::Vector3d& apex, const Eigen::Vector3d& box_min,
-             const Eigen::Vector3d& box_max, double escape_speed = 1.0);
+             const Eigen::Vector3d& box_max, double escape_speed = 1.0, int escape_faces = 1);
 
   /// True when v_rel lies strictly inside all 4 side planes (kPyramid), or does not
   /// leave the box fast enough (kInside). No time horizon.
@@ -58,7 +61,7 @@ class ForbiddenPyramid {
   bool violated(const Eigen::Vector3d& v_rel, double horizon_s) const;
 
   /// Eq. 12-15: the projections of v_rel onto the 4 side planes (kPyramid, returns 4)
-  /// or the escape proposal (kInside, returns 1). Proposals lie a hair (1e-6 m/s)
+  /// or one escape proposal per allowed exit face (kInside, returns 1-4). Proposals lie a hair (1e-6 m/s)
   /// outside their plane so that they test as safe for this pyramid.
   int proposals(const Eigen::Vector3d& v_rel, std::array<PyramidProposal, 4>& out) const;
 
@@ -83,7 +86,9 @@ class ForbiddenPyramid {
   std::array<Eigen::Vector3d, 4> n_{};   // unit outward normals
   std::array<double, 4> cd_{};           // eq. 13
   double near_depth_ = 0;
-  Eigen::Vector3d exit_n_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d exit_n_ = Eigen::Vector3d::Zero();   // least-penetration face
+  std::array<Eigen::Vector3d, 4> exits_{};             // allowed exit faces, nearest first
+  int n_exits_ = 0;
   double escape_speed_ = 1.0;
 };
 

@@ -60,6 +60,7 @@ struct PlannerParams {
   double goal_tolerance = 0.3;         ///< m, goal reached within this distance
   double approach_decel = 2.0;         ///< m/s^2, |v'_des| <= sqrt(2 a d_goal); 0 disables
   double escape_speed = 1.0;           ///< m/s, relative speed out of a box we are inside
+  int escape_faces = 4;                ///< 1-4 nearest faces an escape may leave by (1: least penetration)
   double z_min = 0.6;                  ///< m, lowest altitude a proposal may aim at
   bool second_level_proposals = true;  ///< project a proposal onto the pyramid it violates
   double z_max = 1e9;                  ///< m, highest altitude a proposal may aim at (extension)
