@@ -24,14 +24,26 @@ sub_pid=$!
 "$bin/dynavoid-run" "$src/config/scenarios/smoke.yaml" --out "$tmp/run" --domain "$domain" \
   --set scenario.perception=oracle > "$tmp/run.log" 2>&1 &
 run_pid=$!
-wait $sub_pid
-sub_rc=$?
+# The subscriber ends on its own (enough samples, or its 60 s); a run that dies
+# first ends the test at once.
+while kill -0 $sub_pid 2>/dev/null && kill -0 $run_pid 2>/dev/null; do sleep 0.2; done
+if ! kill -0 $sub_pid 2>/dev/null; then
+  wait $sub_pid
+  sub_rc=$?
+else
+  wait $run_pid
+  echo "dynavoid-run ended (exit $?) before the subscriber had its samples"
+  kill -INT $sub_pid
+  wait $sub_pid
+  sub_rc=1
+fi
 cat "$tmp/sub.log"
 kill -INT $run_pid 2>/dev/null
-wait $run_pid
+wait $run_pid 2>/dev/null
 run_pid=
 if [ $sub_rc -ne 0 ]; then
   tail -5 "$tmp/run.log"
+  for f in "$tmp"/run/logs/*.log; do echo "== $f"; tail -3 "$f"; done
   echo "FAIL: the Cyclone subscriber exited $sub_rc"
   exit 1
 fi

@@ -9,7 +9,9 @@
 #   netns.sh discovery SOURCE_DIR BIN_DIR DOMAIN   profile `discovery_client` against
 #                      fast-discovery-server on host A; multicast off on both links
 #
-# Exit 77 (ctest SKIP_RETURN_CODE) when network namespaces are not available.
+# Without network namespaces (not root, or `ip netns add` refused), the udp mode
+# exits 77 (ctest SKIP_RETURN_CODE) with the reason, and the discovery mode still
+# flies through the discovery server, on one host over 127.0.0.1.
 set -uo pipefail
 mode=$1 src=$2 bin=$3 domain=$4
 a=dvA$domain b=dvB$domain
@@ -24,13 +26,45 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
+check_report() {  # what the network decides, from report.json
+python3 - "$tmp/run/report.json" <<'EOF'
+import json, sys
+r = json.load(open(sys.argv[1]))
+# What the network decides: trajectories reached the bridge and the vehicle flew
+# (collisions and the mission's outcome are the planner's: IntegrationRun tests them).
+ok = r["timing_ms"]["planner_p50"] is not None and r["v_mean"] is not None and r["v_mean"] > 0.3 \
+    and all(p in r["processes"] for p in ("dynavoid-sim", "dynavoid-planner", "dynavoid-bridge"))
+print(f"report: completed {r['completed']}, collisions {r['collisions']}, waypoints {r['waypoints_reached']}, "
+      f"v_mean {r['v_mean']} m/s, min clearance {r['min_clearance_m']}, planner p50 {r['timing_ms']['planner_p50']} ms")
+sys.exit(0 if ok else 1)
+EOF
+}
 
-[ "$(id -u)" -eq 0 ] || { echo "SKIP: network namespaces need root (ip netns add)"; exit 77; }
-command -v ip >/dev/null || { echo "SKIP: ip (iproute2) missing; scripts/setup.sh installs it"; exit 77; }
-ip netns del $a 2>/dev/null; ip netns del $b 2>/dev/null  # left over from a killed run
-if ! err=$(ip netns add $a 2>&1); then
-  echo "SKIP: 'ip netns add' failed here: $err"
-  exit 77
+no_netns=
+if [ "$(id -u)" -ne 0 ]; then
+  no_netns="network namespaces need root (ip netns add)"
+elif ! command -v ip >/dev/null; then
+  no_netns="ip (iproute2) missing; scripts/setup.sh installs it"
+else
+  ip netns del $a 2>/dev/null; ip netns del $b 2>/dev/null  # left over from a killed run
+  err=$(ip netns add $a 2>&1) || no_netns="'ip netns add' failed here: $err"
+fi
+if [ -n "$no_netns" ]; then
+  [ "$mode" = udp ] && { echo "SKIP: $no_netns"; exit 77; }
+  echo "no network namespaces ($no_netns): discovery server on 127.0.0.1, one host"
+  port=$((11800 + domain))  # not 11811: a server of the host's own may be there
+  sed "s#<port>11811</port>#<port>$port</port>#" "$src/config/dds/profiles.xml" > "$tmp/profiles.xml"
+  export FASTRTPS_DEFAULT_PROFILES_FILE=$tmp/profiles.xml
+  fast-discovery-server -i 0 -l 127.0.0.1 -p $port > "$tmp/server.log" 2>&1 &
+  server_pid=$!
+  "$bin/dynavoid-run" "$src/config/scenarios/smoke.yaml" --out "$tmp/run" --domain $domain \
+    --dds-profile discovery_client --set scenario.perception=oracle > "$tmp/run.log" 2>&1
+  rc=$?
+  tail -3 "$tmp/run.log"
+  [ $rc -eq 0 ] || { echo "FAIL: dynavoid-run exited $rc"; tail -5 "$tmp/server.log"; exit 1; }
+  check_report || exit 1
+  echo "discovery server on one host: run reached its end"
+  exit 0
 fi
 ip netns add $b
 set -e
@@ -98,16 +132,6 @@ tx=$(ip netns exec $a cat /sys/class/net/va$domain/statistics/tx_bytes)
 rx=$(ip netns exec $a cat /sys/class/net/va$domain/statistics/rx_bytes)
 echo "link A->B $tx bytes, B->A $rx bytes"
 [ "$tx" -gt 100000 ] && [ "$rx" -gt 100000 ] || { echo "FAIL: less than 100 kB crossed the link one way"; fails=1; }
-python3 - "$tmp/run/report.json" <<'EOF' || fails=1
-import json, sys
-r = json.load(open(sys.argv[1]))
-# What the network decides: trajectories reached the bridge and the vehicle flew
-# (collisions and the mission's outcome are the planner's: IntegrationRun tests them).
-ok = r["timing_ms"]["planner_p50"] is not None and r["v_mean"] is not None and r["v_mean"] > 0.3 \
-    and all(p in r["processes"] for p in ("dynavoid-sim", "dynavoid-planner", "dynavoid-bridge"))
-print(f"report: completed {r['completed']}, collisions {r['collisions']}, waypoints {r['waypoints_reached']}, "
-      f"v_mean {r['v_mean']} m/s, min clearance {r['min_clearance_m']}, planner p50 {r['timing_ms']['planner_p50']} ms")
-sys.exit(0 if ok else 1)
-EOF
+check_report || fails=1
 [ $fails -eq 0 ] || { echo "FAIL"; exit 1; }
 echo "two hosts ($mode): run completed"
