@@ -33,17 +33,17 @@ if ! kill -0 $sub_pid 2>/dev/null; then
 else
   wait $run_pid
   echo "dynavoid-run ended (exit $?) before the subscriber had its samples"
-  kill -INT $sub_pid
+  kill -TERM $sub_pid
   wait $sub_pid
   sub_rc=1
 fi
 cat "$tmp/sub.log"
-kill -INT $run_pid 2>/dev/null
+kill -TERM $run_pid 2>/dev/null  # SIGINT is ignored by background jobs
 wait $run_pid 2>/dev/null
 run_pid=
 if [ $sub_rc -ne 0 ]; then
   tail -5 "$tmp/run.log"
-  for f in "$tmp"/run/logs/*.log; do echo "== $f"; tail -3 "$f"; done
+  for f in "$tmp"/run/logs/*.log; do [ -f "$f" ] && { echo "== $f"; tail -3 "$f"; }; done
   echo "FAIL: the Cyclone subscriber exited $sub_rc"
   exit 1
 fi
