@@ -92,5 +92,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fastdds-tools, python3-matplotlib")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+# cpack and `make install` package what was built and never build themselves (CPack's
+# preinstall step would otherwise rebuild the tree, also under ctest's deb test).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 set(CPACK_STRIP_FILES ON)  # RelWithDebInfo binaries are ~50 MB each; the debug info stays in the build tree
 include(CPack)
