@@ -28,6 +28,7 @@ second_level_proposals: true  # also project a proposal onto the first other pyr
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
 blind_speed: 0.0            # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off, the default: at 1.5 the vehicle orbited a turnaround waypoint in a crossing-20 run
+obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve
   max_time_s: 0.0005        # s, wall-time limit per solve
@@ -36,7 +37,7 @@ solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   t_v_max: 5.0              # s, upper bound of t_v
   speed_margin: 0.05        # speed along the jerk phase <= v_max (1 + margin) (extension)
   settle_dv: 0.2            # m/s, |a_end| <= sqrt(2 j_max settle_dv) = 2.83 m/s^2: overshoot bound of v_des (extension); 0: off
-  settle_adaptive: false    # true: the bound grows with |dv| (min(a_max, max(sqrt(2 j_max |dv|), |a_n| + a_max/4))): faster, but crossing-20 (oracle, 60 seeds, planner_sim_loop) had 11.4 collisions a run against 8.6 and max speed 4.5 m/s
+  settle_adaptive: true     # the part of a_end that only undoes an acceleration opposing dv is not counted against that bound (extension): crossing-20 oracle, 60 seeds (planner_sim_loop): 6.4 collisions a run against 8.3, 8 unfinished against 17
 frontend:                   # waypoint front-end: angular search over static obstacles
   enabled: true             # false: w_p is always the mission goal
   lookahead_m: 6.0          # m, tested segment length / distance of w_p

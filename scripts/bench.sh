@@ -24,6 +24,18 @@ for b in build/bin/bench_*; do
        --benchmark_out="bench/raw/$name.json" --benchmark_out_format=json >/dev/null
 done
 
+# The paper's planner test in one process (planner_sim_loop: sim + bridge + planner
+# cores, oracle obstacles), 20 seeded worlds per planner mode; seconds, not minutes.
+if [ -x build/bin/planner_sim_loop ]; then
+  for mode in dynamic static; do
+    echo "loop: crossing-20, planner.mode=$mode, 20 worlds"
+    for s in $(seq 101 120); do
+      build/bin/planner_sim_loop config/scenarios/crossing-20.yaml --set scenario.seed=$s \
+        --set planner.mode=$mode || true
+    done > "bench/raw/loop-$mode.txt"
+  done
+fi
+
 if [ "$PAPER" = 1 ]; then
   run() {  # tag scenario args...
     local tag=$1 scen=$2; shift 2
@@ -64,6 +76,32 @@ for f in sorted(glob.glob("bench/raw/bench_*.json")):
         fmt = lambda v: "n/a" if v is None else f"{v:.3g} {unit}"
         md.append(f"| {name} | {fmt(entry['median_real'])} | {fmt(entry['median_cpu'])} | {fmt(entry['p99_real'])} |")
 paper = {"a_mean": 2.96, "v_mean": 2.24, "l_traj_m": 25.21, "mota": 0.843, "motp_m": 0.15, "vel_err_mps": 0.21}
+loops = sorted(glob.glob("bench/raw/loop-*.txt"))
+if loops:
+    md += ["", "## crossing-20 in one process (planner_sim_loop, oracle, seeds 101-120)", "",
+           "| planner | worlds | collisions | per world | worlds without collision | unfinished | a_mean | v_mean | l_traj |",
+           "|---|---|---|---|---|---|---|---|---|",
+           "| paper (Ours) | | 0 | 0 | | | 2.96 | 2.24 | 25.21 |"]
+    for f in loops:
+        rows = []
+        for line in open(f):
+            kv = dict(t.split("=", 1) for t in line.split() if "=" in t)
+            if "collisions" in kv:
+                rows.append(kv)
+        if not rows:
+            continue
+        mode = os.path.basename(f)[5:-4]
+        num = lambda k: [float(r[k]) for r in rows if r.get(k) not in (None, "nan")]
+        mean = lambda k: (sum(num(k)) / len(num(k))) if num(k) else None
+        coll = sum(int(r["collisions"]) for r in rows)
+        clean = sum(1 for r in rows if r["collisions"] == "0" and r["completed"] == "1")
+        unfinished = sum(1 for r in rows if r["completed"] != "1")
+        entry = {"worlds": len(rows), "collisions": coll, "clean": clean, "unfinished": unfinished,
+                 "a_mean": mean("a_mean"), "v_mean": mean("v_mean"), "l_traj": mean("l_traj")}
+        out["runs"]["loop-" + mode] = entry
+        g = lambda v: "null" if v is None else f"{v:.3g}"
+        md.append(f"| {mode} | {len(rows)} | {coll} | {coll / len(rows):.2f} | {clean} | {unfinished} | "
+                  f"{g(entry['a_mean'])} | {g(entry['v_mean'])} | {g(entry['l_traj'])} |")
 runs = sorted(glob.glob("bench/raw/run-*/report.json"))
 if runs:
     md += ["", "## The paper's tables (dynavoid-run)", "",

@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
         was = now_v;
       };
       add("held_obstacles_extrapolated", c.held_obstacles_extrapolated, reported.held_obstacles_extrapolated);
+      add("remembered_obstacles", c.remembered_obstacles, reported.remembered_obstacles);
       add("reference_resets", c.reference_resets, reported.reference_resets);
       add("waypoints_reached", c.waypoints_reached, reported.waypoints_reached);
       add("invalid_state", c.invalid_state, reported.invalid_state);

@@ -5,7 +5,8 @@ add_executable(test_planner
   test_velocity.cpp
   test_primitive.cpp
   test_planner.cpp
-  test_closed_loop.cpp)
+  test_closed_loop.cpp
+  test_session.cpp)
 target_link_libraries(test_planner PRIVATE dynavoid_planner_core GTest::gtest_main)
 dynavoid_warnings(test_planner)
 gtest_discover_tests(test_planner)

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "dynavoid/planner/params.hpp"
+#include "dynavoid/planner/session.hpp"
 
 using namespace dynavoid;
 using namespace dynavoid::planner;
@@ -98,12 +99,22 @@ TEST(PlannerParams, UnknownKeysAreRejected) {
 }
 
 TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
+  // The shipped file holds the session's keys too (planner::read(SessionParams)).
   auto r = runtime::ParamReader::from_file(DYNAVOID_PLANNER_YAML);
-  PlannerParams p;
-  read(r, p);
+  SessionParams sp;
+  read(r, sp);
   r.finish();
-  EXPECT_FALSE(p.validate().has_value());
+  EXPECT_FALSE(sp.validate().has_value());
+  const PlannerParams& p = sp.core;
   const PlannerParams d;
+  const SessionParams ds;
+  // The file and the in-class defaults agree (one source of truth for the docs).
+  EXPECT_DOUBLE_EQ(p.z_min, d.z_min);
+  EXPECT_EQ(p.escape_faces, d.escape_faces);
+  EXPECT_DOUBLE_EQ(p.current_velocity_weight, d.current_velocity_weight);
+  EXPECT_EQ(p.proposals_from_current, d.proposals_from_current);
+  EXPECT_EQ(p.solver.settle_adaptive, d.solver.settle_adaptive);
+  EXPECT_DOUBLE_EQ(sp.obstacle_memory_s, ds.obstacle_memory_s);
   EXPECT_DOUBLE_EQ(p.v_max, d.v_max);
   EXPECT_DOUBLE_EQ(p.j_max, d.j_max);
   EXPECT_DOUBLE_EQ(p.collision_horizon_s, d.collision_horizon_s);

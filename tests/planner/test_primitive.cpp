@@ -100,9 +100,12 @@ TEST(PlannerPrimitive, FallbackWhenConstraintsCannotHold) {
 TEST(PlannerPrimitive, OpposingAccelerationIsReversedQuickly) {
   // GIVEN a vehicle accelerating forward at 2 m/s^2 at 3.11 m/s that must slow and turn
   // to (2.12, 0.9, 0.05) (a crosser appeared): dv = (-0.99, 0.9, 0.05), |dv| = 1.34
-  PlannerParams fixed;  // the default: |a_{n+1}| <= sqrt(2 * 20 * 0.2) = 2.83
-  PlannerParams adaptive;  // bound min(6, max(2.83, sqrt(40 * 1.34), 2 + 1.5)) = 6
+  PlannerParams fixed;
+  fixed.solver.settle_adaptive = false;  // |a_{n+1}| <= sqrt(2 * 20 * 0.2) = 2.83
+  PlannerParams adaptive;  // 2.83 + the opposing part of a_n, 2 * 0.99 / 1.34 = 1.48: 4.31
   adaptive.solver.settle_adaptive = true;
+  EXPECT_NEAR(adaptive.a_end_bound(Vector3d(-0.99, 0.9, 0.05), Vector3d(2, 0, 0)),
+              std::sqrt(8.0) + 2 * 0.99 / std::sqrt(0.99 * 0.99 + 0.81 + 0.0025), 1e-12);
   PrimitiveStart st;
   st.p = Vector3d(1.16, 0, 1.2);
   st.v = Vector3d(3.11, 0, 0);
@@ -111,16 +114,16 @@ TEST(PlannerPrimitive, OpposingAccelerationIsReversedQuickly) {
   PrimitiveSolver slow(fixed), fast(adaptive);
   const auto a = slow.solve(st, v_des, w_p);
   const auto b = fast.solve(st, v_des, w_p);
-  // THEN the fixed bound only holds for t_v >= 2.6 s (a_{n+1} = 2 dv / t_v - a_n tends to
-  // -a_n): a jerk of under 2 m/s^3 that keeps the vehicle accelerating forward for 1 s,
+  // THEN the fixed bound only holds for t_v >= 2.6 s (a_{n+1} = 2 dv / t_v - a_n is at
+  // least |a_n| along dv): a jerk under 2 m/s^3 keeps the vehicle accelerating forward
+  // for over a second,
   EXPECT_GT(a.primitive.t_v, 2.5);
   EXPECT_GT(a.primitive.jerk.x(), -2.5);
-  // while the adaptive bound (off by default: in closed loop it overshoots v_max, see
-  // config/planner.yaml) gives the paper's responsiveness: smallest t_v with
-  // |2 dv / t_v - a_n| <= 6 is 0.62 s (hand-computed), the forward acceleration is gone in
-  // under 0.2 s, and the primitive stays within every limit.
-  EXPECT_LT(b.primitive.t_v, 1.0);
-  EXPECT_GE(b.primitive.t_v, 0.6);
-  EXPECT_LT(st.a.x() / -b.primitive.jerk.x(), 0.2);
+  // while with the opposing part not counted the smallest t_v with
+  // |2 dv / t_v - a_n| <= 4.31 is 1.03 s (hand-computed), the forward acceleration is gone
+  // in 0.35 s, and the primitive stays within every limit.
+  EXPECT_GE(b.primitive.t_v, 1.0);
+  EXPECT_LT(b.primitive.t_v, 1.2);
+  EXPECT_LT(st.a.x() / -b.primitive.jerk.x(), 0.4);
   expect_within_limits(b.primitive, adaptive);
 }

@@ -80,7 +80,7 @@ void PrimitiveSolver::set_problem(const PrimitiveStart& start, const Eigen::Vect
   prob_.w_p = w_p;
   const double line = (w_p - start.p).norm();
   prob_.inv_line = line > 1e-6 ? 1.0 / line : 0.0;
-  prob_.a_end_max = params_.a_end_bound((v_des - start.v).norm(), start.a.norm());
+  prob_.a_end_max = params_.a_end_bound(v_des - start.v, start.a);
   prob_.v_lim = std::max({params_.v_max * (1 + params_.solver.speed_margin), v_des.norm(),
                           start.v.norm() + start.a.squaredNorm() / (2 * params_.j_max)}) *
                 (1 + 1e-9);

@@ -13,6 +13,7 @@ runtime::Validation SessionParams::validate() const {
                         require_positive("reference_max_velocity_error", reference_max_velocity_error),
                         require_positive("mission.tolerance", mission_tolerance),
                         require_non_negative("status_log_period_s", status_log_period_s),
+                        require_non_negative("obstacle_memory_s", obstacle_memory_s),
                         mission_repeat < 1 ? Validation(Invalid{"mission.repeat", "must be >= 1"})
                                            : std::nullopt});
 }
@@ -25,6 +26,7 @@ void read(runtime::ParamReader& r, SessionParams& p) {
   r.get("reference_max_position_error", p.reference_max_position_error);
   r.get("reference_max_velocity_error", p.reference_max_velocity_error);
   r.get("extrapolate_held_obstacles", p.extrapolate_held_obstacles);
+  r.get("obstacle_memory_s", p.obstacle_memory_s);
   auto m = r.child("mission");
   m.get("waypoints", p.mission);
   m.get("repeat", p.mission_repeat);
@@ -70,6 +72,7 @@ InputStatus Session::on_obstacles(ObstacleSet s) {
     return InputStatus::kOutOfOrder;
   }
   if (params_.extrapolate_held_obstacles) extrapolate_held(s);
+  if (params_.obstacle_memory_s > 0) add_remembered(s);
   obstacles_ = std::move(s);
   have_obstacles_ = true;
   return InputStatus::kAccepted;
@@ -95,6 +98,34 @@ void Session::extrapolate_held(ObstacleSet& s) {
     held_next_.emplace(o.id, t);
   }
   held_.swap(held_next_);
+}
+
+// Dynamic obstacles missing from s but seen within obstacle_memory_s are appended,
+// moved on at their last velocity; the ones present refresh the memory.
+void Session::add_remembered(ObstacleSet& s) {
+  const std::size_t n_in = s.obstacles.size();
+  for (std::size_t i = 0; i < n_in; ++i) {
+    const Obstacle& o = s.obstacles[i];
+    if (o.id != 0 && o.cls == ObstacleClass::kDynamic) memory_[o.id] = {o, s.stamp};
+  }
+  for (auto it = memory_.begin(); it != memory_.end();) {
+    const double age = s.stamp - it->second.stamp;
+    if (age > params_.obstacle_memory_s) {
+      it = memory_.erase(it);
+      continue;
+    }
+    if (age > 0) {
+      Obstacle o = it->second.last;
+      const Eigen::Vector3d d = o.velocity * age;
+      o.position += d;
+      o.aabb_min += d;
+      o.aabb_max += d;
+      o.track_point += d;
+      s.obstacles.push_back(o);
+      ++counters_.remembered_obstacles;
+    }
+    ++it;
+  }
 }
 
 std::optional<SessionStep> Session::plan(TimeS now) {

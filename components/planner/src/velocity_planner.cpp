@@ -26,7 +26,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
                                      const Eigen::Vector3d& v_des) const {
   const double t16 = lag_time_eq16(v_n, a_n, v_des, params_.j_max);  // eq. 16
-  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_end_bound((v_des - v_n).norm(), a_n.norm()));
+  const double ta = min_t_for_accel(v_n, a_n, v_des, params_.a_end_bound(v_des - v_n, a_n));
   double t = std::max(t16, std::isfinite(ta) ? ta : t16);
   return std::min(t, params_.solver.t_v_max);
 }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "dynavoid/runtime/config.hpp"
 
 namespace dynavoid::planner {
@@ -24,7 +26,7 @@ struct SolverParams {
   double t_v_max = 5.0;         ///< upper bound of t_v, s
   double speed_margin = 0.05;   ///< speed along the primitive <= v_max (1 + margin)
   double settle_dv = 0.2;       ///< m/s, overshoot bound of v_des (see a_end_max); 0: off
-  bool settle_adaptive = false; ///< end-acceleration bound grows with |dv| (see a_end_bound)
+  bool settle_adaptive = true;  ///< opposing acceleration not counted against the bound (see a_end_bound)
 };
 
 /// Waypoint front-end (heuristic angular search over static obstacles), YAML `frontend`.
@@ -92,17 +94,18 @@ struct PlannerParams {
     return solver.settle_dv > 0 ? std::min(a_max, std::sqrt(2 * j_max * solver.settle_dv)) : a_max;
   }
   /// The bound used for one velocity change dv = v_des - v_n from acceleration a_n
-  /// (`solver.settle_adaptive`): min(a_max, max(sqrt(2 j_max max(|dv|, settle_dv)),
-  /// |a_n| + a_max / 4)). A fixed small bound makes the change slow exactly when it is
-  /// urgent: with a_n opposing dv and |a_n| close to the bound, the smallest feasible
-  /// t_v grows without limit (a_{n+1} = 2 dv / t_v - a_n), the jerk is tiny and the
+  /// (`solver.settle_adaptive`): a_end_max() + max(0, -a_n . dv/|dv|), at most a_max.
+  /// With a fixed bound the change is slow exactly when it is urgent: when a_n opposes
+  /// dv, a_{n+1} = 2 dv / t_v - a_n is at least |a_n| along dv, so with |a_n| close to
+  /// the bound the smallest feasible t_v grows without limit, the jerk is tiny and the
   /// vehicle keeps accelerating the old way for seconds (seen flying into crossers at
-  /// 3.9 m/s with v_max 3). Large changes may end at up to a_max (the paper's bound);
-  /// the last settle_dv of a change still ends settle-able.
-  double a_end_bound(double dv_norm, double a_n_norm) const {
-    if (!solver.settle_adaptive) return a_end_max();
-    const double settle = std::sqrt(2 * j_max * std::max(dv_norm, solver.settle_dv));
-    return std::min(a_max, std::max({a_end_max(), settle, a_n_norm + 0.25 * a_max}));
+  /// 3.9 m/s with v_max 3). The part of a_{n+1} that only undoes the opposing
+  /// acceleration is not counted against the settle bound.
+  double a_end_bound(const Eigen::Vector3d& dv, const Eigen::Vector3d& a_n) const {
+    const double base = a_end_max();
+    if (!solver.settle_adaptive || dv.norm() < 1e-9) return base;
+    const double opposing = std::max(0.0, -a_n.dot(dv) / dv.norm());
+    return std::min(a_max, base + opposing);
   }
   /// r_safe = r_uav + epsilon (eq. 19).
   double r_safe() const { return r_uav + epsilon; }

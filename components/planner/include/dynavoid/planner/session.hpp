@@ -41,6 +41,10 @@ struct SessionParams {
   /// velocity from the stamp of the set that first carried that state (eq. 10
   /// prediction from the measurement time instead of the set time).
   bool extrapolate_held_obstacles = true;
+  /// Dynamic obstacles that drop out of the input (e.g. left the camera's FOV beside the
+  /// vehicle) are kept this long after their last appearance, moved on at their last
+  /// velocity (extension; perception's own t_kf memory comes first). 0: off.
+  double obstacle_memory_s = 2.0;
 
   runtime::Validation validate() const;
 };
@@ -59,7 +63,8 @@ struct SessionStep {
 };
 
 struct SessionCounters {
-  std::uint64_t held_obstacles_extrapolated = 0, reference_resets = 0, waypoints_reached = 0,
+  std::uint64_t held_obstacles_extrapolated = 0, remembered_obstacles = 0, reference_resets = 0,
+                waypoints_reached = 0,
                 invalid_state = 0, out_of_order_state = 0, invalid_obstacles = 0,
                 out_of_order_obstacles = 0;
 };
@@ -109,6 +114,12 @@ class Session {
   double t_pl_ = 0;
   TimeS last_step_ = -1e9;
   std::unordered_map<std::uint32_t, HeldTrack> held_, held_next_;
+  struct Remembered {
+    Obstacle last;  ///< as last received (after extrapolate_held)
+    TimeS stamp = 0;
+  };
+  std::unordered_map<std::uint32_t, Remembered> memory_;
+  void add_remembered(ObstacleSet& s);
   SessionCounters counters_;
 };
 
