@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # dynavoid-spy against a real run: dynavoid-run flies smoke.yaml with the sim's
-# oracle perception (sim + planner + bridge) on domain 61, there and back until the
-# scenario's duration, and the spy's list, echo, hz and latency must show what that
-# run publishes.   spy.sh SOURCE_DIR BIN_DIR
+# oracle perception (sim + planner + bridge) on domain 61, there and back for longer
+# than the checks take, and the spy's list, echo, hz and latency must show what that
+# run publishes; then the run is stopped.   spy.sh SOURCE_DIR BIN_DIR
 set -uo pipefail
 src=$1 bin=$2
 domain=61
@@ -18,10 +18,14 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 spy() { "$bin/dynavoid-spy" "$@" --domain $domain --dds-profile loopback; }
 
 "$bin/dynavoid-run" "$src/config/scenarios/smoke.yaml" --out "$tmp/run" --domain $domain \
-  --set scenario.perception=oracle --set scenario.duration_s=25 \
-  --set 'scenario.mission.waypoints=[[7,0,1.2],[0,0,1.2]]' --set scenario.mission.repeat=3 \
+  --set scenario.perception=oracle --set scenario.duration_s=90 \
+  --set 'scenario.mission.waypoints=[[7,0,1.2],[0,0,1.2]]' --set scenario.mission.repeat=20 \
   > "$tmp/run.log" 2>&1 &
 run_pid=$!
+# The obstacles are echoed from the start, while the vehicle still hovers at the
+# origin looking along +x with both of smoke.yaml's obstacles in view.
+spy echo dynavoid/obstacles --count 30 --wait 30 > "$tmp/obstacles.txt" 2>&1 &
+echo_pid=$!
 for _ in $(seq 1 120); do
   grep -q "processes up" "$tmp/run.log" && break
   kill -0 $run_pid 2>/dev/null || break
@@ -29,9 +33,8 @@ for _ in $(seq 1 120); do
 done
 grep -q "processes up" "$tmp/run.log" || { cat "$tmp/run.log"; echo "FAIL: the run did not come up"; exit 1; }
 
-# --- echo: fields by name, plausible values (obstacles first: at the start the
-# camera looks along +x and sees both of smoke.yaml's obstacles) ----------------
-spy echo dynavoid/obstacles --count 30 --wait 5 > "$tmp/obstacles.txt"
+# --- echo: fields by name, plausible values --------------------------------------
+wait $echo_pid || fail "echo obstacles exited $?"
 head -24 "$tmp/obstacles.txt"
 [ "$(grep -c '^--- dynavoid/obstacles #' "$tmp/obstacles.txt")" -eq 30 ] || fail "echo obstacles: not 30 samples"
 grep -q '^count: 2$' "$tmp/obstacles.txt" || fail "echo obstacles: count 2 (both obstacles in view at the start) never seen"
@@ -93,11 +96,8 @@ awk '/latency p50/ { n++; p50 = $4; p99 = $7; k = $10
      END { exit !(n >= 2 && bad == 0) }' "$tmp/latency.txt" ||
   fail "latency: expected at least 2 lines of 'latency p50 X ms p99 Y ms over N samples' with -50 < X < 100, N > 10"
 
-wait $run_pid
-rc=$?
-run_pid=
-tail -3 "$tmp/run.log"
-[ $rc -eq 0 ] || fail "dynavoid-run exited $rc"
+# The run was up for every check above (else they measured its shutdown).
+kill -0 $run_pid 2>/dev/null || { tail -5 "$tmp/run.log"; fail "dynavoid-run ended during the checks"; }
 if [ $fails -gt 0 ]; then
   echo "$fails check(s) failed"
   exit 1
