@@ -360,6 +360,7 @@ int main(int argc, char** argv) {
       }
     }
     const double e = elapsed();
+    if (command == "hz" && n == 0) window_start = e;  // windows start at the first sample
     if (command != "echo" && e - window_start >= 1.0) {
       if (command == "hz") {
         std::printf("%s: %.1f Hz (%d samples)\n", topic.c_str(), window / (e - window_start), n);

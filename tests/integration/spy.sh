@@ -81,10 +81,11 @@ awk -F'[][,]' '
   fail "echo vehicle_state: position outside the flight volume or orientation not unit"
 
 # --- hz: the sim's odometry is configured at 100 Hz (config/sim.yaml odometry_hz) --
-spy hz rt/fmu/out/vehicle_odometry --duration 4 > "$tmp/hz.txt"
+spy hz rt/fmu/out/vehicle_odometry --duration 8 > "$tmp/hz.txt"
 cat "$tmp/hz.txt"
+# One line a second from the first sample on (matching may take seconds under load).
 awk '/ Hz / { print $2 }' "$tmp/hz.txt" | sort -g | awk '{ r[n++] = $1 } END {
-    if (n < 2) exit 1
+    if (n < 2) { print "fewer than 2 windows"; exit 1 }
     m = r[int(n / 2)]; print "median " m " Hz"; exit !(m > 70 && m < 130) }' ||
   fail "hz: vehicle_odometry median rate not within 70-130 Hz of the configured 100 Hz"
 
