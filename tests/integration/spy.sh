@@ -46,7 +46,7 @@ grep -Eq '^position: \[(.*, )?5, -?[0-9.e-]+, 0\.9(, |\])' "$tmp/obstacles.txt" 
 grep -Eq '^t_gap: nan$' "$tmp/obstacles.txt" || fail "echo obstacles: oracle t_gap should print nan"
 
 # --- list: participants, topics, types, writer counts ---------------------------
-spy list --wait 3 > "$tmp/list.txt"
+spy list --wait 4 > "$tmp/list.txt"
 cat "$tmp/list.txt"
 for p in dynavoid-sim dynavoid-planner dynavoid-bridge dynavoid-run; do
   grep -qx "  $p" "$tmp/list.txt" || fail "list: participant $p missing"
@@ -90,7 +90,7 @@ awk '/ Hz / { print $2 }' "$tmp/hz.txt" | sort -g | awk '{ r[n++] = $1 } END {
   fail "hz: vehicle_odometry median rate not within 70-130 Hz of the configured 100 Hz"
 
 # --- latency: header.stamp against the sim clock ----------------------------------
-spy latency dynavoid/vehicle_state --use-sim-time --duration 4 > "$tmp/latency.txt"
+spy latency dynavoid/vehicle_state --use-sim-time --duration 6 > "$tmp/latency.txt"
 cat "$tmp/latency.txt"
 awk '/latency p50/ { n++; p50 = $4; p99 = $7; k = $10
        if (!(p50 > -50 && p50 < 100 && p99 >= p50 && p99 < 500 && k > 10)) bad++ }
