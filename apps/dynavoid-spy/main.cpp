@@ -3,15 +3,18 @@
 //   echo TOPIC        samples printed field by field
 //   hz TOPIC          sample rate
 //   latency TOPIC     now - the sample's stamp (header.stamp, or PX4's µs timestamp)
-// Samples are decoded as dynamic data from the TypeObjects compiled into dynavoid
-// (every dynavoid and px4_msgs type, registered at start), so the spy also reads
-// writers that send no type information, such as PX4's uXRCE-DDS agent.
+// Samples are decoded as dynamic data built from the TypeObject the writer sent in
+// discovery; writers that send none, such as PX4's uXRCE-DDS agent, are decoded with
+// the TypeObjects compiled into dynavoid (every dynavoid and px4_msgs type, registered
+// at start; they also resolve the member types a discovered TypeObject refers to).
+// `--types discovery|builtin` forces one source.
 // No Eigen here: this file includes Fast DDS's dynamic-type headers (DESIGN.md 4a).
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -51,6 +54,12 @@ struct EndpointInfo {
   std::set<std::string> writers, readers;  // participant names
 };
 
+// A type as a writer described it in discovery (its TypeIdentifier and TypeObject).
+struct DiscoveredType {
+  types::TypeIdentifier id;
+  types::TypeObject object;
+};
+
 class Discovery : public fdds::DomainParticipantListener {
  public:
   void on_participant_discovery(fdds::DomainParticipant*,
@@ -67,6 +76,11 @@ class Discovery : public fdds::DomainParticipantListener {
     auto& e = topics_[info.info.topicName().to_string()];
     e.type = info.info.typeName().to_string();
     e.writers.insert(guid_prefix(info.info.guid().guidPrefix));
+    // Writers that send their TypeObject (dynavoid's nodes, Fast DDS defaults) describe
+    // the type; PX4's agent sends none.
+    if (info.info.has_type_id() && info.info.has_type() && info.info.type().m_type_object._d() != 0 &&
+        !types_.count(e.type))
+      types_[e.type] = {info.info.type_id().m_type_identifier, info.info.type().m_type_object};
   }
   void on_subscriber_discovery(fdds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
@@ -89,6 +103,12 @@ class Discovery : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> l(m_);
     return names_;
   }
+  std::optional<DiscoveredType> type_of(const std::string& type_name) {
+    std::lock_guard<std::mutex> l(m_);
+    auto it = types_.find(type_name);
+    if (it == types_.end()) return std::nullopt;
+    return it->second;
+  }
 
  private:
   static std::string guid_prefix(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
@@ -103,6 +123,7 @@ class Discovery : public fdds::DomainParticipantListener {
   std::mutex m_;
   std::map<std::string, EndpointInfo> topics_;
   std::map<std::string, std::string> names_;
+  std::map<std::string, DiscoveredType> types_;
 };
 
 // --- printing dynamic data -------------------------------------------------------
@@ -219,6 +240,7 @@ int main(int argc, char** argv) {
   int count = 0;
   std::size_t max_items = 12;
   bool sim_time = false;
+  std::string types_from = "auto";
   if (const char* d = std::getenv("DYNAVOID_DOMAIN")) domain = std::atoi(d);
   if (const char* p = std::getenv("DYNAVOID_DDS_PROFILE")) profile = p;
   CLI::App app{"dynavoid-spy: inspect dynavoid topics (list | echo TOPIC | hz TOPIC | latency TOPIC)"};
@@ -235,6 +257,9 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "echo: stop after this many samples (0 = no limit)");
   app.add_option("--max-items", max_items, "echo: elements of a sequence printed");
   app.add_flag("--use-sim-time", sim_time, "latency: against the clock topic's time");
+  app.add_option("--types", types_from,
+                 "where the sample type comes from: auto (discovery, else compiled-in) | discovery | builtin")
+      ->check(CLI::IsMember({"auto", "discovery", "builtin"}));
   if (int rc = dynavoid::runtime::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (command != "list" && topic.empty()) {
     std::fprintf(stderr, "dynavoid-spy: %s needs a TOPIC\n", command.c_str());
@@ -288,16 +313,36 @@ int main(int argc, char** argv) {
     cleanup();
     return 1;
   }
+  // Decode with the type the writer described in discovery; fall back to the
+  // compiled-in TypeObject of that name for writers that send none (PX4's agent).
+  // Member types a TypeObject refers to are resolved from the same factory.
   auto* tof = types::TypeObjectFactory::get_instance();
-  const types::TypeIdentifier* id = tof->get_type_identifier_trying_complete(type_name);
-  const types::TypeObject* obj = id ? tof->get_type_object(id) : nullptr;
   types::DynamicType_ptr dyn;
-  if (id) dyn = tof->build_dynamic_type(type_name, id, obj);
+  const char* source = "";
+  if (types_from != "builtin") {
+    // The TypeObject travels with the writer's discovery data, which may come a little
+    // after the topic name (another writer of the topic first).
+    std::optional<DiscoveredType> d;
+    while (!(d = listener.type_of(type_name)) && elapsed() < std::max(wait_s, 5.0) && !g_stop)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (d) {
+      dyn = tof->build_dynamic_type(type_name, &d->id, &d->object);
+      source = "discovery";
+    }
+  }
+  if (!dyn && types_from != "discovery") {
+    const types::TypeIdentifier* id = tof->get_type_identifier_trying_complete(type_name);
+    const types::TypeObject* obj = id ? tof->get_type_object(id) : nullptr;
+    if (id) dyn = tof->build_dynamic_type(type_name, id, obj);
+    source = "compiled-in";
+  }
   if (!dyn) {
-    std::fprintf(stderr, "dynavoid-spy: type %s of %s is not one of dynavoid's\n", type_name.c_str(), topic.c_str());
+    std::fprintf(stderr, "dynavoid-spy: no usable type %s for %s (%s)\n", type_name.c_str(), topic.c_str(),
+                 types_from == "discovery" ? "none in discovery" : "not in discovery, not one of dynavoid's");
     cleanup();
     return 1;
   }
+  std::fprintf(stderr, "dynavoid-spy: %s as %s, type from %s\n", topic.c_str(), type_name.c_str(), source);
   fdds::TypeSupport ts(new types::DynamicPubSubType(dyn));
   ts->auto_fill_type_information(false);  // as dynavoid's nodes (runtime dds.cpp): Cyclone-safe
   ts.register_type(p);

@@ -68,8 +68,10 @@ EOF
 grep -Eq "^dynavoid/diagnostics +dynavoid::msg::Diagnostics +3 " "$tmp/list.txt" ||
   fail "list: dynavoid/diagnostics should have 3 writers (sim, planner, bridge)"
 
-spy echo dynavoid/vehicle_state --count 3 --wait 5 > "$tmp/state.txt"
+# Decoded with the TypeObject the bridge sent in discovery (not the compiled-in one).
+spy echo dynavoid/vehicle_state --count 3 --wait 5 --types discovery > "$tmp/state.txt" 2> "$tmp/state.err"
 head -40 "$tmp/state.txt"
+grep -q "type from discovery" "$tmp/state.err" || { cat "$tmp/state.err"; fail "echo vehicle_state: not decoded with the type from discovery"; }
 [ "$(grep -c '^--- dynavoid/vehicle_state #' "$tmp/state.txt")" -eq 3 ] || fail "echo vehicle_state: not 3 samples"
 grep -q '^  frame_id: "E"$' "$tmp/state.txt" || fail "echo vehicle_state: header.frame_id \"E\" missing"
 grep -Eq '^armed: (true|false)$' "$tmp/state.txt" || fail "echo vehicle_state: armed missing"
@@ -79,6 +81,13 @@ awk -F'[][,]' '
   /^orientation: / { q = $2*$2 + $3*$3 + $4*$4 + $5*$5; if (q < 0.999999 || q > 1.000001) bad++ }
   END { exit !(n == 3 && bad == 0) }' "$tmp/state.txt" ||
   fail "echo vehicle_state: position outside the flight volume or orientation not unit"
+
+# The compiled-in fallback (for writers that send no type, such as PX4's agent),
+# forced: the planner's MotionPrimitive with its publish_stamp.
+spy echo dynavoid/trajectory --count 2 --wait 5 --types builtin > "$tmp/traj.txt" 2> "$tmp/traj.err"
+grep -q "type from compiled-in" "$tmp/traj.err" || { cat "$tmp/traj.err"; fail "echo trajectory: not decoded with the compiled-in type"; }
+[ "$(grep -c '^--- dynavoid/trajectory #' "$tmp/traj.txt")" -eq 2 ] || fail "echo trajectory: not 2 samples"
+grep -q '^publish_stamp: *$' "$tmp/traj.txt" || fail "echo trajectory: publish_stamp missing"
 
 # --- hz: the sim's odometry is configured at 100 Hz (config/sim.yaml odometry_hz) --
 spy hz rt/fmu/out/vehicle_odometry --duration 8 > "$tmp/hz.txt"
