@@ -78,9 +78,12 @@ class Discovery : public fdds::DomainParticipantListener {
     e.writers.insert(guid_prefix(info.info.guid().guidPrefix));
     // Writers that send their TypeObject (dynavoid's nodes, Fast DDS defaults) describe
     // the type; PX4's agent sends none.
-    if (info.info.has_type_id() && info.info.has_type() && info.info.type().m_type_object._d() != 0 &&
-        !types_.count(e.type))
-      types_[e.type] = {info.info.type_id().m_type_identifier, info.info.type().m_type_object};
+    if (info.info.has_type_id() && info.info.has_type() && info.info.type().m_type_object._d() != 0) {
+      if (!types_.count(e.type))
+        types_[e.type] = {info.info.type_id().m_type_identifier, info.info.type().m_type_object};
+    } else {
+      untyped_.insert(e.type);
+    }
   }
   void on_subscriber_discovery(fdds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
@@ -103,6 +106,11 @@ class Discovery : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> l(m_);
     return names_;
   }
+  /// A writer of this type was discovered without a TypeObject (e.g. PX4's agent).
+  bool untyped_writer(const std::string& type_name) {
+    std::lock_guard<std::mutex> l(m_);
+    return untyped_.count(type_name) > 0;
+  }
   std::optional<DiscoveredType> type_of(const std::string& type_name) {
     std::lock_guard<std::mutex> l(m_);
     auto it = types_.find(type_name);
@@ -124,6 +132,7 @@ class Discovery : public fdds::DomainParticipantListener {
   std::map<std::string, EndpointInfo> topics_;
   std::map<std::string, std::string> names_;
   std::map<std::string, DiscoveredType> types_;
+  std::set<std::string> untyped_;
 };
 
 // --- printing dynamic data -------------------------------------------------------
@@ -323,7 +332,9 @@ int main(int argc, char** argv) {
     // The TypeObject travels with the writer's discovery data, which may come a little
     // after the topic name (another writer of the topic first).
     std::optional<DiscoveredType> d;
-    while (!(d = listener.type_of(type_name)) && elapsed() < std::max(wait_s, 5.0) && !g_stop)
+    // A writer without one means no type is coming from it: use the fallback at once.
+    while (!(d = listener.type_of(type_name)) && !listener.untyped_writer(type_name) &&
+           elapsed() < std::max(wait_s, 5.0) && !g_stop)
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (d) {
       dyn = tof->build_dynamic_type(type_name, &d->id, &d->object);
