@@ -22,6 +22,7 @@ escape_speed: 1.0           # m/s, relative speed out of an inflated box the veh
 escape_faces: 4              # an escape may leave by any of the 4 nearest faces no deeper than 2x the least + 0.1 m (1: least penetration only); 4 halved the unfinished crossing-20 runs (16 -> 8 of 40)
 z_min: 0.6                  # m, altitude band: proposals whose transition (eq. 16-17) or horizon goes below are rejected
 z_max: 1.0e9                # m, ... above (extension; no ceiling by default: 3.0 gave more collisions in crossing-20)
+band_desired_velocity: true   # v'_des too is lifted (same speed) until its transition stays in the band (extension): crossing-20 oracle, 60 worlds, ground counted: 6.8 collisions a world and 0 unfinished, against 11.0 and 14
 proposals_from_current: true  # also project the current relative velocity v̂_n - v_obs (the paper's v_rel)
 current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_des| (eq. 14 from the current velocity)
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates

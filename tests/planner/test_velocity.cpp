@@ -223,3 +223,41 @@ TEST(PlannerVelocity, EscapeMayLeaveByAnotherNearFace) {
   EXPECT_GE(r4.v_des.x(), params.escape_speed - 1e-6);
   EXPECT_LE(r4.v_des.norm(), params.v_max + 1e-9);
 }
+
+TEST(PlannerVelocity, DesiredVelocityIsLiftedWhenItsTransitionLeavesTheBand) {
+  // GIVEN a vehicle at 1.8 m descending at 1 m/s and flying +x at 3 m/s, whose
+  // waypoint is now behind it at the same altitude (a turnaround): v'_des = (-3, 0, 0)
+  PlannerParams params;  // z_min 0.6
+  VelocityPlanInput in;
+  in.p_hat = Vector3d(20, 0, 1.8);
+  in.v_n = Vector3d(3, 0, -1.0);
+  in.waypoint = Vector3d(0, 0, 1.8);
+  in.speed = 3.0;
+  // the transition to (-3, 0, 0) is long (|dv| = 6.1 with the end-acceleration bound),
+  // and along it the descent goes on below 0.6 m
+  params.band_desired_velocity = false;
+  VelocityPlanner off(params);
+  const auto r0 = off.plan(in);
+  EXPECT_NEAR((r0.v_des - Vector3d(-3, 0, 0)).norm(), 0, 1e-12);
+  auto lowest = [&](const VelocityPlanner& vp, const Vector3d& v) {
+    const double tv = vp.estimate_t_v(in.v_n, in.a_n, v);
+    const Vector3d J = 2.0 * (v - in.v_n) / (tv * tv);
+    double z = in.p_hat.z();
+    for (double t = 0; t <= tv; t += tv / 200)
+      z = std::min(z, in.p_hat.z() + in.v_n.z() * t + J.z() * t * t * t / 6.0);
+    return z;
+  };
+  EXPECT_LT(lowest(off, r0.v_des), params.z_min);
+  // THEN with the band applied to v'_des it is lifted (same speed, upward) so that the
+  // transition stays above z_min
+  params.band_desired_velocity = true;
+  VelocityPlanner on(params);
+  const auto r1 = on.plan(in);
+  EXPECT_TRUE(r1.band_lifted);
+  EXPECT_GT(r1.v_des_prime.z(), 0.5);
+  EXPECT_NEAR(r1.v_des_prime.norm(), 3.0, 1e-9);
+  EXPECT_LE(r1.v_des_prime.x(), 0);  // never away from the waypoint (here: straight up)
+  EXPECT_EQ(r1.status, VelocityStatus::kFree);
+  // the lifted transition's lowest point (eq. 17 closed form) is above z_min
+  EXPECT_GE(lowest(on, r1.v_des), params.z_min - 0.02);
+}

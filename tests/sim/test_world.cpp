@@ -200,3 +200,34 @@ obstacles:
   ASSERT_EQ(sim.oracle().obstacles.size(), 1u);
   EXPECT_EQ(sim.oracle().obstacles[0].id, 1u);
 }
+
+TEST(SimWorld, GroundContactAfterFlightIsACollisionWithIdZero) {
+  // GIVEN a vehicle hovering at 1.2 m (radius 0.25) with nothing around
+  const Scenario s = load_scenario_from_string(R"(
+name: ground
+duration_s: 10
+vehicle: {start: [0, 0, 1.2], radius: 0.25}
+)");
+  Simulator sim(s, SimParams{});
+  for (int i = 0; i < 500; ++i) sim.step();  // 1 s of hover
+  EXPECT_TRUE(sim.collisions().empty());
+  // WHEN it is force-disarmed in the air (PX4's 400 with param2 21196) and falls
+  px4::VehicleCommand c;
+  c.command = px4::VehicleCommand::VEHICLE_CMD_COMPONENT_ARM_DISARM;
+  c.param1 = 0;
+  c.param2 = 21196;
+  c.target_system = 1;
+  c.target_component = 1;
+  sim.on_vehicle_command(c);
+  // (free fall from 1.2 m: the sphere touches the ground sqrt(2 * 0.95 / g) = 0.44 s after
+  // the thrust is gone; the thrust cut itself follows the jerk limit (50 m/s^3: 0.2 s to
+  // reach -g) and the 0.05 s lag, so the contact comes 0.44-0.65 s after the command)
+  while (sim.now() < 4.0) sim.step();
+  // THEN one collision with the ground (id 0), and the vehicle lies on it
+  ASSERT_EQ(sim.collisions().size(), 1u);
+  EXPECT_EQ(sim.collisions()[0].obstacle_id, 0u);
+  EXPECT_GE(sim.collisions()[0].t, 1.0 + 0.44);
+  EXPECT_LE(sim.collisions()[0].t, 1.0 + 0.65);
+  EXPECT_NEAR(sim.collisions()[0].penetration, -0.25, 1e-6);
+  EXPECT_LE(sim.min_clearance(), -0.25 + 1e-6);
+}

@@ -92,6 +92,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("approach_decel", p.approach_decel);
   r.get("escape_speed", p.escape_speed);
   r.get("escape_faces", p.escape_faces);
+  r.get("band_desired_velocity", p.band_desired_velocity);
   r.get("z_min", p.z_min);
   r.get("second_level_proposals", p.second_level_proposals);
   r.get("z_max", p.z_max);

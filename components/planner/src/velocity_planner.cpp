@@ -59,6 +59,10 @@ int VelocityPlanner::first_violated(const Eigen::Vector3d& v, int limit) const {
 
 bool VelocityPlanner::reachable(const Eigen::Vector3d& v) const {
   if (!(v.norm() <= params_.v_max * (1 + 1e-9))) return false;  // reachable set (Fig. 7)
+  return in_band(v);
+}
+
+bool VelocityPlanner::in_band(const Eigen::Vector3d& v) const {
   // Altitude band [z_min, z_max]: along the transition to v (the lag of eq. 16-17, the
   // same closed form as the lag compensation) and then at v over the horizon.
   const double t_v = estimate_t_v(v_cur_, a_cur_, v);
@@ -174,9 +178,30 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   res.v_des_prime = d_wp > 1e-9 ? Eigen::Vector3d(in.speed * to_wp / d_wp)
                                 : Eigen::Vector3d::Zero();
   res.v_des = res.v_des_prime;
-  v_prime_ = res.v_des_prime;
   v_cur_ = in.v_n;
   a_cur_ = in.a_n;
+  apex_ = in.p_hat;
+  // v'_des must keep the vehicle in the altitude band too (extension): a vehicle
+  // descending toward a waypoint that reverses its horizontal direction cannot arrest
+  // the descent within the shared t_v; lift v'_des (same speed) until its transition
+  // stays above z_min.
+  if (params_.band_desired_velocity && in.speed > 0 && !in_band(res.v_des_prime)) {
+    const double speed = res.v_des_prime.norm();
+    const Eigen::Vector3d h(res.v_des_prime.x(), res.v_des_prime.y(), 0);
+    for (int k = 1; k <= 16; ++k) {
+      const double vz = res.v_des_prime.z() + (speed - res.v_des_prime.z()) * k / 16.0;
+      const double hn = std::sqrt(std::max(0.0, speed * speed - vz * vz));
+      const Eigen::Vector3d v = (h.norm() > 1e-9 ? Eigen::Vector3d(h * (hn / h.norm())) : Eigen::Vector3d::Zero()) +
+                                Eigen::Vector3d(0, 0, vz);
+      if (in_band(v)) {
+        res.v_des_prime = v;
+        res.band_lifted = true;
+        break;
+      }
+    }
+  }
+  res.v_des = res.v_des_prime;
+  v_prime_ = res.v_des_prime;
 
   // Line 4: sort by distance to the inflated box.
   const double r = params_.r_safe();

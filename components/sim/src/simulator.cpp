@@ -157,6 +157,22 @@ StepOutputs Simulator::step() {
     const double c = world_.clearance(p, r);
     min_clearance_ = std::min(min_clearance_, c);
   }
+  // The ground (z = 0) is an obstacle too, id 0: a vehicle that has been airborne and
+  // brings its sphere down to the ground has crashed, once per contact episode.
+  {
+    const double d = p.z() - r;
+    if (d >= 0) airborne_ = true;
+    const bool contact = airborne_ && d < 0;
+    if (contact && !ground_contact_) collisions_.push_back({now(), 0, d});
+    if (contact && ground_contact_)
+      for (auto it = collisions_.rbegin(); it != collisions_.rend(); ++it)
+        if (it->obstacle_id == 0) {
+          it->penetration = std::min(it->penetration, d);
+          break;
+        }
+    if (contact) min_clearance_ = std::min(min_clearance_, d);
+    ground_contact_ = contact;
+  }
 
   // Outputs due at the new time.
   const auto frame_due = [&] {

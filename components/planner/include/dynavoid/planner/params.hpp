@@ -62,6 +62,7 @@ struct PlannerParams {
   double goal_tolerance = 0.3;         ///< m, goal reached within this distance
   double approach_decel = 2.0;         ///< m/s^2, |v'_des| <= sqrt(2 a d_goal); 0 disables
   double escape_speed = 1.0;           ///< m/s, relative speed out of a box we are inside
+  bool band_desired_velocity = true;   ///< lift v'_des when its transition leaves [z_min, z_max]
   int escape_faces = 4;                ///< 1-4 nearest faces an escape may leave by (1: least penetration)
   double z_min = 0.6;                  ///< m, lowest altitude a proposal may aim at
   bool second_level_proposals = true;  ///< project a proposal onto the pyramid it violates

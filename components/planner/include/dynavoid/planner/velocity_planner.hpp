@@ -52,6 +52,7 @@ struct VelocityPlanResult {
   int candidates = 0;           ///< proposals evaluated (last selection)
   int chosen_obstacle = -1;     ///< index (into input) of the pyramid the choice came from
   double cost = 0;              ///< |v_des - v'_des|, m/s
+  bool band_lifted = false;     ///< v'_des was lifted to stay in the altitude band
   double t_v_estimate = 0;      ///< s, last lag estimate (eq. 16 / a_max closed form)
   Eigen::Vector3d d_uav = Eigen::Vector3d::Zero();  ///< eq. 17 of the last lag iteration
 };
@@ -111,6 +112,7 @@ class VelocityPlanner {
   int first_violated(const Eigen::Vector3d& v, int limit) const;
   bool violates(int rank, const Eigen::Vector3d& v) const;
   bool reachable(const Eigen::Vector3d& v) const;
+  bool in_band(const Eigen::Vector3d& v) const;  // altitude band along the transition
   void add_candidate(const Eigen::Vector3d& v, int source);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
 

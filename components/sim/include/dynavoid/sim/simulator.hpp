@@ -38,7 +38,7 @@ struct ObstacleTruth {
 
 struct CollisionEvent {
   TimeS t = 0;
-  std::uint32_t obstacle_id = 0;
+  std::uint32_t obstacle_id = 0;  ///< 0: the ground (the vehicle's sphere reached z = 0)
   double penetration = 0;  ///< deepest clearance (< 0) of the contact episode so far, m
 };
 
@@ -148,6 +148,8 @@ class Simulator {
 
   std::vector<CollisionEvent> collisions_;
   std::vector<char> in_contact_;
+  bool airborne_ = false;        ///< the vehicle's sphere has been clear of the ground
+  bool ground_contact_ = false;  ///< ... and touches it now (collision with id 0)
   double min_clearance_ = kNoHit;
 };
 
