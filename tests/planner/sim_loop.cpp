@@ -274,12 +274,14 @@ int main(int argc, char** argv) {
       }
     }
     if (out.frame) {
-      std::map<std::uint32_t, TimeS> still;
-      for (const auto& o : simulator.oracle().obstacles) {
-        const auto it = known_since.find(o.id);
-        still[o.id] = it == known_since.end() ? now : it->second;
+      if (opt.trace) {  // only the collision trace reports how long an obstacle was known
+        std::map<std::uint32_t, TimeS> still;
+        for (const auto& o : simulator.oracle().obstacles) {
+          const auto it = known_since.find(o.id);
+          still[o.id] = it == known_since.end() ? now : it->second;
+        }
+        known_since.swap(still);
       }
-      known_since.swap(still);
       session.on_obstacles(simulator.oracle());
       plan(now);
     }

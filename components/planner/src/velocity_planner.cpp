@@ -177,10 +177,8 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   const double d_wp = to_wp.norm();
   res.v_des_prime = d_wp > 1e-9 ? Eigen::Vector3d(in.speed * to_wp / d_wp)
                                 : Eigen::Vector3d::Zero();
-  res.v_des = res.v_des_prime;
   v_cur_ = in.v_n;
   a_cur_ = in.a_n;
-  apex_ = in.p_hat;
   // v'_des must keep the vehicle in the altitude band too (extension): a vehicle
   // descending toward a waypoint that reverses its horizontal direction cannot arrest
   // the descent within the shared t_v; lift v'_des (same speed) until its transition
