@@ -50,6 +50,69 @@ TEST(SimWorld, MotionLawsByHand) {
   EXPECT_TRUE(w.v.isApprox(Vector3d(0, 1, 0)));
 }
 
+// turn_accel: 0 -> 4 m at 2 m/s with 2 m/s^2 at the ends: 1 s (1 m) to reach speed,
+// 1 s of cruise, 1 s (1 m) to stop; leg 3 s, cycle 6 s. Velocity is the derivative of
+// position everywhere (central differences), and the speed never jumps by more than
+// a dt.
+TEST(SimWorld, ReciprocateTurnaroundHasBoundedAcceleration) {
+  MotionSpec rec;
+  rec.type = MotionKind::kReciprocate;
+  rec.to = {4, 0, 0};
+  rec.speed = 2;
+  rec.turn_accel = 2;
+  const auto at = [&](double t) { return sample_motion(rec, {0, 0, 0}, t); };
+  EXPECT_TRUE(at(0.0).p.isApprox(Vector3d(0, 0, 0)));
+  EXPECT_NEAR(at(0.0).v.norm(), 0.0, 1e-12);
+  EXPECT_TRUE(at(0.5).p.isApprox(Vector3d(0.25, 0, 0)));   // 0.5 a t^2
+  EXPECT_TRUE(at(0.5).v.isApprox(Vector3d(1, 0, 0)));
+  EXPECT_TRUE(at(1.5).p.isApprox(Vector3d(2, 0, 0)));      // cruising
+  EXPECT_TRUE(at(1.5).v.isApprox(Vector3d(2, 0, 0)));
+  EXPECT_TRUE(at(3.0).p.isApprox(Vector3d(4, 0, 0)));      // at rest at the far end
+  EXPECT_NEAR(at(3.0).v.norm(), 0.0, 1e-9);
+  EXPECT_TRUE(at(3.5).p.isApprox(Vector3d(3.75, 0, 0)));   // on its way back
+  EXPECT_TRUE(at(3.5).v.isApprox(Vector3d(-1, 0, 0)));
+  EXPECT_TRUE(at(7.5).p.isApprox(at(1.5).p));              // period 6 s
+  EXPECT_NEAR(at(6.0).distance, 8.0, 1e-9);                // one cycle = 2 L of path
+  EXPECT_NEAR(at(4.5).distance, 6.0, 1e-9);
+  const double h = 1e-5, dt = 0.01;
+  for (double t = h; t < 12.0; t += 0.0137) {
+    const Vector3d fd = (at(t + h).p - at(t - h).p) / (2 * h);
+    EXPECT_LT((fd - at(t).v).norm(), 1e-4) << "t " << t;
+    EXPECT_LE((at(t + dt).v - at(t).v).norm(), rec.turn_accel * dt + 1e-9) << "t " << t;
+    EXPECT_LE(at(t).v.norm(), rec.speed + 1e-12);
+    EXPECT_GE(at(t + dt).distance, at(t).distance);
+  }
+  // A leg too short to reach speed: 0 -> 0.5 m, peak sqrt(a L) = 1 m/s at 0.5 s.
+  rec.to = {0.5, 0, 0};
+  EXPECT_TRUE(at(0.5).p.isApprox(Vector3d(0.25, 0, 0)));
+  EXPECT_TRUE(at(0.5).v.isApprox(Vector3d(1, 0, 0)));
+  EXPECT_TRUE(at(1.0).p.isApprox(Vector3d(0.5, 0, 0)));
+  // The phase is a fraction of the (longer) cycle: a quarter = mid-leg.
+  rec.to = {4, 0, 0};
+  rec.phase = 0.25;
+  EXPECT_TRUE(at(0.0).p.isApprox(Vector3d(2, 0, 0)));
+  EXPECT_NEAR(at(0.0).distance, 0.0, 1e-12);
+  // The key is read for reciprocate only, and validated.
+  const char* kBad = R"(
+name: ta
+obstacles:
+  - {shape: sphere, radius: 0.2, center: [5, 0, 1],
+     motion: {type: reciprocate, to: [5, 2, 1], speed: 1, turn_accel: -1}}
+)";
+  try {
+    (void)load_scenario_from_string(kBad);
+    ADD_FAILURE() << "a negative turn_accel loaded";
+  } catch (const dynavoid::runtime::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("turn_accel"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_scenario_from_string(R"(
+name: tl
+obstacles:
+  - {shape: sphere, radius: 0.2, center: [5, 0, 1], motion: {type: line, velocity: [1, 0, 0], turn_accel: 2}}
+)"),
+               dynavoid::runtime::ConfigError);
+}
+
 TEST(SimWorld, HumanFacesItsMotionAndItsSilhouetteDeforms) {
   const Scenario s = load_scenario_from_string(R"(
 name: h

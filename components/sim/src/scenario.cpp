@@ -48,10 +48,10 @@ void read_motion(ParamReader& r, MotionSpec& m) {
   const std::string what = "motion type '" + type + "'";
   switch (m.type) {
     case MotionKind::kStatic:
-      reject_keys(r, {"velocity", "to", "speed", "points", "phase"}, what);
+      reject_keys(r, {"velocity", "to", "speed", "points", "phase", "turn_accel"}, what);
       break;
     case MotionKind::kLine:
-      reject_keys(r, {"to", "speed", "points", "phase"}, what);
+      reject_keys(r, {"to", "speed", "points", "phase", "turn_accel"}, what);
       r.require("velocity", m.velocity);
       break;
     case MotionKind::kReciprocate:
@@ -59,9 +59,10 @@ void read_motion(ParamReader& r, MotionSpec& m) {
       r.require("to", m.to);
       r.require("speed", m.speed);
       r.get("phase", m.phase);
+      r.get("turn_accel", m.turn_accel);
       break;
     case MotionKind::kWaypoints:
-      reject_keys(r, {"velocity", "to"}, what);
+      reject_keys(r, {"velocity", "to", "turn_accel"}, what);
       r.require("points", m.points);
       r.require("speed", m.speed);
       r.get("phase", m.phase);
@@ -162,6 +163,8 @@ Validation validate_motion(const std::string& k, const ObstacleSpec& o) {
   if (m.type == MotionKind::kReciprocate) {
     const double d = std::hypot(m.to[0] - o.center[0], m.to[1] - o.center[1], m.to[2] - o.center[2]);
     if (d < 1e-6) return Invalid{mk + ".to", "must differ from center"};
+    if (!(m.turn_accel >= 0 && std::isfinite(m.turn_accel)))
+      return Invalid{mk + ".turn_accel", "must be >= 0 and finite (0: instant reversal)"};
   }
   if (m.type == MotionKind::kWaypoints && m.points.empty())
     return Invalid{mk + ".points", "must hold at least one point"};

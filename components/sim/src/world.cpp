@@ -111,6 +111,50 @@ MotionSample sample_motion(const MotionSpec& m, const Vec3& center, TimeS t) {
       const double L = span.norm();
       if (L <= 0) break;
       const Vector3d u = span / L;
+      if (m.turn_accel > 0) {
+        // Trapezoidal speed profile per leg: from rest at one end, accelerate at
+        // turn_accel to speed (or to sqrt(a L) on a leg too short to reach it),
+        // cruise, decelerate to rest at the other end. Leg time T, cycle 2 T.
+        const double a = m.turn_accel;
+        const double vp = std::min(m.speed, std::sqrt(a * L));
+        const double ta = vp / a, da = 0.5 * vp * ta, tc = (L - 2 * da) / vp;
+        const double T = 2 * ta + tc;
+        // Path length s and speed along one leg at time tau in [0, T].
+        const auto leg = [&](double tau, double& ds) {
+          if (tau < ta) {
+            ds = a * tau;
+            return 0.5 * a * tau * tau;
+          }
+          if (tau < ta + tc) {
+            ds = vp;
+            return da + vp * (tau - ta);
+          }
+          const double r = std::max(T - tau, 0.0);
+          ds = a * r;
+          return L - 0.5 * a * r * r;
+        };
+        // Path length travelled from the cycle's start to time x >= 0.
+        const auto path = [&](double x) {
+          double ds = 0;
+          const double legs = std::floor(x / T);
+          return legs * L + leg(x - legs * T, ds);
+        };
+        const double t0 = m.phase * 2 * T;
+        const double tt = std::max(t + t0, 0.0);
+        const double tau_cycle = std::fmod(tt, 2 * T);
+        double ds = 0;
+        if (tau_cycle < T) {
+          const double s = leg(tau_cycle, ds);
+          out.p = c + u * s;
+          out.v = u * ds;
+        } else {
+          const double s = leg(tau_cycle - T, ds);
+          out.p = c + u * (L - s);
+          out.v = -u * ds;
+        }
+        out.distance = path(tt) - path(t0);
+        break;
+      }
       const double s_total = m.speed * t + m.phase * 2 * L;
       const double s = std::fmod(std::max(s_total, 0.0), 2 * L);
       if (s < L) {

@@ -29,6 +29,10 @@ struct MotionSpec {
   double speed = 0;                       ///< reciprocate / waypoints: m/s
   std::vector<Vec3> points;               ///< waypoints: loop center -> points... -> center
   double phase = 0;                       ///< reciprocate / waypoints: start fraction of the cycle [0, 1)
+  /// reciprocate: m/s^2, bounded acceleration at the ends (the mover slows to a stop
+  /// and speeds up again, a trapezoidal speed profile per leg); 0: instant reversal
+  /// (triangle wave)
+  double turn_accel = 0;
 };
 
 /// One obstacle. Which size keys apply depends on the shape:
