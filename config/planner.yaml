@@ -28,7 +28,7 @@ current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_d
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
-blind_speed: 0.0            # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off, the default: at 1.5 the vehicle orbited a turnaround waypoint in a crossing-20 run
+blind_speed: 0.5            # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. crossing-20 oracle, 120 worlds (planner_sim_loop, seeds 101-220): 2.4 collisions a world against 6.2 without; never-seen crossers had been a quarter of the collisions (earlier, with the single-segment primitive, 1.5 made the vehicle orbit a turnaround waypoint)
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve
@@ -39,6 +39,7 @@ solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   speed_margin: 0.05        # speed along the jerk phase <= v_max (1 + margin) (extension)
   settle_dv: 0.2            # m/s, |a_end| <= sqrt(2 j_max settle_dv) = 2.83 m/s^2: overshoot bound of v_des (extension); 0: off
   settle_adaptive: true     # the part of a_end that only undoes an acceleration opposing dv is not counted against that bound (extension): crossing-20 oracle, 60 seeds (planner_sim_loop): 6.4 collisions a run against 8.3, 8 unfinished against 17
+  settle_segment: true      # a settle segment ramps a_end to zero at j_max, ending exactly at v_des, |a_end| <= a_max as in the paper (extension; settle_dv, settle_adaptive unused); false: the paper's single segment
 frontend:                   # waypoint front-end: angular search over static obstacles
   enabled: true             # false: w_p is always the mission goal
   lookahead_m: 6.0          # m, tested segment length / distance of w_p

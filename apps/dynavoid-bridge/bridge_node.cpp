@@ -146,12 +146,15 @@ void to_px4(const bridge::Px4VehicleCommand& c, px4::VehicleCommand_& m) {
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 /// A primitive the setpoint generator can sample: everything finite except yaw (NaN =
-/// the bridge chooses), t_v >= 0.
+/// the bridge chooses), t_v, t_hold, t_settle >= 0.
 const char* check_primitive(const MotionPrimitive& m) {
   if (!std::isfinite(m.t0)) return "t0 (header.stamp) not finite";
   if (!finite3(m.p0) || !finite3(m.v0) || !finite3(m.a0)) return "start state not finite";
   if (!finite3(m.jerk)) return "jerk not finite";
   if (!std::isfinite(m.t_v) || m.t_v < 0) return "t_v not finite or negative";
+  if (!std::isfinite(m.t_hold) || m.t_hold < 0) return "t_hold not finite or negative";
+  if (!finite3(m.settle_jerk)) return "settle_jerk not finite";
+  if (!std::isfinite(m.t_settle) || m.t_settle < 0) return "t_settle not finite or negative";
   if (!finite3(m.v_des)) return "v_des not finite";
   if (std::isinf(m.yaw)) return "yaw infinite";
   return nullptr;

@@ -114,6 +114,7 @@ TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
   EXPECT_DOUBLE_EQ(p.current_velocity_weight, d.current_velocity_weight);
   EXPECT_EQ(p.proposals_from_current, d.proposals_from_current);
   EXPECT_EQ(p.solver.settle_adaptive, d.solver.settle_adaptive);
+  EXPECT_EQ(p.solver.settle_segment, d.solver.settle_segment);
   EXPECT_DOUBLE_EQ(sp.obstacle_memory_s, ds.obstacle_memory_s);
   EXPECT_DOUBLE_EQ(p.v_max, d.v_max);
   EXPECT_DOUBLE_EQ(p.j_max, d.j_max);

@@ -75,10 +75,14 @@ TEST(PlannerStep, StaleObstaclesBrakeToHover) {
   EXPECT_EQ(r.status, PlanStatus::kStale);
   EXPECT_FALSE(r.safe);
   EXPECT_NEAR(r.v_des.norm(), 0, 1e-12);
-  // THEN the primitive ends at rest, braking at <= a_max: t_v >= 3 / (a_max / 2) = 1 s
-  const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.t_v);
+  // THEN the primitive ends at rest, braking at <= a_max with the settle segment: jerk
+  // to -a_max in 0.3 s, hold 3 / 6 - 0.3 = 0.2 s, settle 0.3 s (the paper's single
+  // segment: t_v = 3 / (a_max / 2) = 1 s)
+  const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.duration());
   EXPECT_NEAR(end.v.norm(), 0, 1e-9);
-  EXPECT_NEAR(r.primitive.t_v, 1.0, 1e-3);
+  EXPECT_NEAR(end.a.norm(), 0, 1e-9);
+  EXPECT_NEAR(r.primitive.t_v, 0.3, 1e-3);
+  EXPECT_NEAR(r.primitive.duration(), 0.8, 1e-3);
   EXPECT_EQ(planner.counters().stale, 1u);
 }
 
@@ -100,8 +104,9 @@ TEST(PlannerStep, GoalReachedHovers) {
   EXPECT_EQ(r.status, PlanStatus::kGoalReached);
   EXPECT_TRUE(r.safe);
   EXPECT_NEAR(r.v_des.norm(), 0, 1e-12);
-  const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.t_v);
+  const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.duration());
   EXPECT_NEAR(end.v.norm(), 0, 1e-9);
+  EXPECT_NEAR(end.a.norm(), 0, 1e-9);
 }
 
 TEST(PlannerStep, StaticModeDiffersFromDynamicOnACrosser) {

@@ -12,9 +12,11 @@ using namespace dynavoid::planner;
 using Eigen::Vector3d;
 
 namespace {
-// The paper's eq. 20 without this project's extensions (settle bound, speed bound).
+// The paper's eq. 20 without this project's extensions (settle segment, settle bound,
+// speed bound).
 PlannerParams paper_params() {
   PlannerParams p;
+  p.solver.settle_segment = false;
   p.solver.settle_dv = 0;
   p.solver.speed_margin = 1.0;
   return p;
@@ -27,6 +29,23 @@ void expect_within_limits(const MotionPrimitive& m, const PlannerParams& p) {
   }
   const KinematicState end = sample(m, m.t0 + m.t_v);
   EXPECT_NEAR((end.v - m.v_des).norm(), 0, 1e-9);
+}
+// A settle-segment primitive: within a_max along all three segments, jerk phase within
+// j_max, settle at exactly j_max, and at rest in acceleration at v_des at its end.
+void expect_settles_within_limits(const MotionPrimitive& m, const PlannerParams& p) {
+  EXPECT_LE(m.jerk.norm(), p.j_max * (1 + 1e-6));
+  if (m.t_settle > 0) EXPECT_NEAR(m.settle_jerk.norm(), p.j_max, 1e-9);
+  const double T = m.duration();
+  for (double t = 0; t <= T; t += T / 100) {
+    const KinematicState s = sample(m, m.t0 + t);
+    EXPECT_LE(s.a.norm(), p.a_max * (1 + 1e-6)) << "t=" << t;
+  }
+  const KinematicState end = sample(m, m.t0 + T);
+  EXPECT_NEAR((end.v - m.v_des).norm(), 0, 1e-9);
+  EXPECT_NEAR(end.a.norm(), 0, 1e-9);
+  const KinematicState later = sample(m, m.t0 + T + 1.0);
+  EXPECT_NEAR((later.v - m.v_des).norm(), 0, 1e-9);
+  EXPECT_NEAR((later.p - end.p - m.v_des).norm(), 0, 1e-9);
 }
 }  // namespace
 
@@ -84,8 +103,8 @@ TEST(PlannerPrimitive, Eq20ObjectiveByHand) {
 }
 
 TEST(PlannerPrimitive, FallbackWhenConstraintsCannotHold) {
-  // GIVEN |a_n| > a_max (no t_v satisfies eq. 20): the closed-form fallback is used
-  PlannerParams params;
+  // GIVEN |a_n| > a_max (no t_v satisfies the paper's eq. 20): the closed-form fallback
+  PlannerParams params = paper_params();
   PrimitiveSolver solver(params);
   PrimitiveStart s;
   s.a = Vector3d(9, 0, 0);
@@ -95,14 +114,25 @@ TEST(PlannerPrimitive, FallbackWhenConstraintsCannotHold) {
   EXPECT_EQ(solver.fallbacks(), 1u);
   EXPECT_TRUE(std::isfinite(sol.primitive.t_v));
   EXPECT_GT(sol.primitive.t_v, 0);
+  // AND with the settle segment the same start has a feasible primitive: a_{n+1} is
+  // -a_max after a jerk phase at j_max ((9 + 6) / 20 = 0.75 s), then hold and settle
+  PlannerParams settle;
+  PrimitiveSolver two(settle);
+  const auto s2 = two.solve(s, Vector3d(0, 0, 0), Vector3d(10, 0, 0));
+  EXPECT_FALSE(s2.fallback);
+  EXPECT_TRUE(s2.feasible);
+  EXPECT_NEAR(s2.primitive.t_v, 0.75, 3e-3);
+  EXPECT_NEAR((sample(s2.primitive, s2.primitive.duration()).v).norm(), 0, 1e-9);
 }
 
 TEST(PlannerPrimitive, OpposingAccelerationIsReversedQuickly) {
   // GIVEN a vehicle accelerating forward at 2 m/s^2 at 3.11 m/s that must slow and turn
   // to (2.12, 0.9, 0.05) (a crosser appeared): dv = (-0.99, 0.9, 0.05), |dv| = 1.34
   PlannerParams fixed;
+  fixed.solver.settle_segment = false;
   fixed.solver.settle_adaptive = false;  // |a_{n+1}| <= sqrt(2 * 20 * 0.2) = 2.83
   PlannerParams adaptive;  // 2.83 + the opposing part of a_n, 2 * 0.99 / 1.34 = 1.48: 4.31
+  adaptive.solver.settle_segment = false;
   adaptive.solver.settle_adaptive = true;
   EXPECT_NEAR(adaptive.a_end_bound(Vector3d(-0.99, 0.9, 0.05), Vector3d(2, 0, 0)),
               std::sqrt(8.0) + 2 * 0.99 / std::sqrt(0.99 * 0.99 + 0.81 + 0.0025), 1e-12);
@@ -126,4 +156,80 @@ TEST(PlannerPrimitive, OpposingAccelerationIsReversedQuickly) {
   EXPECT_LT(b.primitive.t_v, 1.2);
   EXPECT_LT(st.a.x() / -b.primitive.jerk.x(), 0.4);
   expect_within_limits(b.primitive, adaptive);
+}
+
+TEST(PlannerPrimitive, SettlePrimitiveByHand) {
+  // GIVEN rest, v_des = (1,0,0), t_v = 0.5, j_max 20, a_max 6: r = v_des, |a_e| solves
+  // s (0.25 + s / 40) = 1, s = 4 / (0.5 + sqrt(0.25 + 0.4)) = 3.0622 (< a_max: no hold)
+  const MotionPrimitive m = settle_primitive(Vector3d::Zero(), Vector3d::Zero(),
+                                             Vector3d(1, 0, 0), 0.5, 6.0, 20.0);
+  const double s = 4.0 / (0.5 + std::sqrt(0.65));
+  EXPECT_NEAR(s, 3.0622, 1e-4);
+  EXPECT_NEAR(m.jerk.x(), s / 0.5, 1e-12);
+  EXPECT_NEAR(m.t_hold, 0.0, 1e-15);
+  EXPECT_NEAR(m.t_settle, s / 20.0, 1e-12);
+  EXPECT_NEAR(m.settle_jerk.x(), -20.0, 1e-12);
+  // v after the jerk phase s t_v / 2 = 0.7656, after the settle s^2 / 40 more = 1
+  EXPECT_NEAR(sample(m, 0.5).v.x(), s * 0.25, 1e-12);
+  EXPECT_NEAR(sample(m, m.duration()).v.x(), 1.0, 1e-12);
+  // AND with v_des = (3,0,0) the same t_v needs |a_e| = 7.3 > a_max: capped at 6 with a
+  // hold of 3 / 6 - 0.25 - 0.15 = 0.1 s
+  const MotionPrimitive h = settle_primitive(Vector3d::Zero(), Vector3d::Zero(),
+                                             Vector3d(3, 0, 0), 0.5, 6.0, 20.0);
+  EXPECT_NEAR((h.a0 + h.jerk * h.t_v).x(), 6.0, 1e-12);
+  EXPECT_NEAR(h.t_hold, 0.1, 1e-12);
+  EXPECT_NEAR(h.t_settle, 0.3, 1e-12);
+  EXPECT_NEAR(sample(h, h.duration()).v.x(), 3.0, 1e-12);
+  EXPECT_NEAR(h.jerk.x(), 12.0, 1e-12);
+  EXPECT_LE(settle_violation(h, 6.0, 20.0), 0.0);  // at the a_max bound, jerk 12 < 20
+  EXPECT_GT(settle_violation(h, 6.0, 10.0), 0.0);  // jerk 12 > 10
+}
+
+TEST(PlannerPrimitive, SettleSegmentFromRestIsTheTimeOptimalSCurve) {
+  // GIVEN rest, v_des = (3,0,0), waypoint on the x axis (d_trj = 0: the cost is eta1 T)
+  // THEN the optimum is the jerk / hold / settle profile: jerk up to a_max in
+  // 6 / 20 = 0.3 s, hold 3 / 6 - 0.15 - 0.15 = 0.2 s, settle 0.3 s: T = 0.8 s (the paper's
+  // single segment: t_v = 1.0 s, then the end acceleration of 6 m/s^2 is dropped)
+  PlannerParams params;
+  ASSERT_TRUE(params.solver.settle_segment);
+  PrimitiveSolver solver(params);
+  PrimitiveStart s;
+  s.p = Vector3d(0, 0, 1.2);
+  const auto sol = solver.solve(s, Vector3d(3, 0, 0), Vector3d(20, 0, 1.2));
+  EXPECT_TRUE(sol.feasible);
+  EXPECT_NEAR(sol.primitive.t_v, 0.3, 2e-3);
+  EXPECT_NEAR(sol.primitive.t_hold, 0.2, 3e-3);
+  EXPECT_NEAR(sol.primitive.t_settle, 0.3, 1e-3);
+  EXPECT_NEAR(sol.primitive.duration(), 0.8, 3e-3);
+  EXPECT_NEAR(sol.d_trj, 0.0, 1e-9);
+  expect_settles_within_limits(sol.primitive, params);
+}
+
+TEST(PlannerPrimitive, SettleSegmentReversesAnOpposingFullAcceleration) {
+  // GIVEN a vehicle at -1 m/s accelerating at -6 m/s^2 (a_max) along x, v_des = (2,0,0).
+  // The paper's single segment has no feasible t_v: a_{n+1} = 2 dv / t_v - a_n =
+  // 6 / t_v + 6 > a_max for every t_v (fallback).
+  PrimitiveStart st;
+  st.v = Vector3d(-1, 0, 0);
+  st.a = Vector3d(-6, 0, 0);
+  const Vector3d v_des(2, 0, 0), w_p(20, 0, 0);
+  PlannerParams single = paper_params();
+  PrimitiveSolver one(single);
+  EXPECT_TRUE(one.solve(st, v_des, w_p).fallback);
+  // THEN with the settle segment: the jerk phase turns -6 into +6 at j_max in 0.6 s,
+  // r = 3 + 6 * 0.6 / 2 = 4.8, hold 4.8 / 6 - 0.3 - 0.15 = 0.35 s, settle 0.3 s: T = 1.25 s
+  // (for a longer t_v, T = t_v + 0.65 grows)
+  PlannerParams params;
+  PrimitiveSolver two(params);
+  const auto sol = two.solve(st, v_des, w_p);
+  EXPECT_FALSE(sol.fallback);
+  EXPECT_TRUE(sol.feasible);
+  EXPECT_NEAR(sol.primitive.t_v, 0.6, 3e-3);
+  EXPECT_NEAR(sol.primitive.t_hold, 0.35, 3e-3);
+  EXPECT_NEAR(sol.primitive.duration(), 1.25, 3e-3);
+  expect_settles_within_limits(sol.primitive, params);
+  // AND the closed-form smallest feasible t_v agrees
+  EXPECT_NEAR(smallest_settle_t_v(st.v, st.a, v_des, params.a_max, params.j_max,
+                                  params.solver.t_v_min, params.solver.t_v_max),
+              0.6, 1e-3);
 }

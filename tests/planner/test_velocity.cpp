@@ -7,6 +7,8 @@
 #include "dynavoid/planner/velocity_planner.hpp"
 
 using namespace dynavoid::planner;
+using dynavoid::MotionPrimitive;
+using dynavoid::sample;
 using Eigen::Vector3d;
 
 namespace {
@@ -227,7 +229,9 @@ TEST(PlannerVelocity, EscapeMayLeaveByAnotherNearFace) {
 TEST(PlannerVelocity, DesiredVelocityIsLiftedWhenItsTransitionLeavesTheBand) {
   // GIVEN a vehicle at 1.8 m descending at 1 m/s and flying +x at 3 m/s, whose
   // waypoint is now behind it at the same altitude (a turnaround): v'_des = (-3, 0, 0)
+  // (the paper's single-segment primitive, whose one t_v is shared with the reversal)
   PlannerParams params;  // z_min 0.6
+  params.solver.settle_segment = false;
   VelocityPlanInput in;
   in.p_hat = Vector3d(20, 0, 1.8);
   in.v_n = Vector3d(3, 0, -1.0);
@@ -240,11 +244,15 @@ TEST(PlannerVelocity, DesiredVelocityIsLiftedWhenItsTransitionLeavesTheBand) {
   const auto r0 = off.plan(in);
   EXPECT_NEAR((r0.v_des - Vector3d(-3, 0, 0)).norm(), 0, 1e-12);
   auto lowest = [&](const VelocityPlanner& vp, const Vector3d& v) {
+    const MotionPrimitive tr = vp.transition(in.v_n, in.a_n, v);
     const double tv = vp.estimate_t_v(in.v_n, in.a_n, v);
+    EXPECT_NEAR(tr.t_v, tv, 1e-12);  // single segment: t_v of eq. 16 and the a_end bound
     const Vector3d J = 2.0 * (v - in.v_n) / (tv * tv);
     double z = in.p_hat.z();
-    for (double t = 0; t <= tv; t += tv / 200)
+    for (double t = 0; t <= tv; t += tv / 200) {
       z = std::min(z, in.p_hat.z() + in.v_n.z() * t + J.z() * t * t * t / 6.0);
+      EXPECT_NEAR(sample(tr, t).p.z(), in.v_n.z() * t + J.z() * t * t * t / 6.0, 1e-9);
+    }
     return z;
   };
   EXPECT_LT(lowest(off, r0.v_des), params.z_min);

@@ -141,6 +141,9 @@ void to_msg(const MotionPrimitive& p, msg::MotionPrimitive& m) {
   set3(m.v_des(), p.v_des);
   set3(m.waypoint(), p.waypoint);
   m.yaw(p.yaw);
+  m.t_hold(p.t_hold);
+  set3(m.settle_jerk(), p.settle_jerk);
+  m.t_settle(p.t_settle);
 }
 
 MotionPrimitive from_msg(const msg::MotionPrimitive& m) {
@@ -154,6 +157,9 @@ MotionPrimitive from_msg(const msg::MotionPrimitive& m) {
   p.v_des = v3(m.v_des());
   p.waypoint = v3(m.waypoint());
   p.yaw = m.yaw();
+  p.t_hold = m.t_hold();
+  p.settle_jerk = v3(m.settle_jerk());
+  p.t_settle = m.t_settle();
   return p;
 }
 

@@ -141,4 +141,76 @@ Eigen::Vector3d displacement_eq17(const Eigen::Vector3d& v_n, const Eigen::Vecto
   return v_n * t_v + 0.5 * a_n * t_v * t_v + jerk * t_v * t_v * t_v / 6.0;  // eq. 17
 }
 
+MotionPrimitive settle_primitive(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                                 const Eigen::Vector3d& v_des, double t_v, double a_max,
+                                 double j_max) {
+  MotionPrimitive m;
+  m.v0 = v_n;
+  m.a0 = a_n;
+  m.v_des = v_des;
+  m.t_v = t_v;
+  const Eigen::Vector3d r = v_des - v_n - 0.5 * a_n * t_v;
+  const double rn = r.norm();
+  // |a_e| solves s^2 + j t s - 2 j |r| = 0; this form has no cancellation for small |r|.
+  double s = rn > 0 ? 4.0 * rn / (t_v + std::sqrt(t_v * t_v + 8.0 * rn / j_max)) : 0.0;
+  if (s > a_max) {  // hold at a_max: s (t_v / 2 + t_hold + s / (2 j)) = |r|
+    s = a_max;
+    m.t_hold = std::max(0.0, rn / a_max - 0.5 * t_v - 0.5 * a_max / j_max);
+  }
+  const Eigen::Vector3d a_e = rn > 0 ? Eigen::Vector3d(r * (s / rn)) : Eigen::Vector3d::Zero();
+  m.jerk = (a_e - a_n) / t_v;
+  m.t_settle = s / j_max;
+  if (s > 0) m.settle_jerk = -a_e * (j_max / s);
+  return m;
+}
+
+double settle_violation(const MotionPrimitive& m, double a_max, double j_max) {
+  const double va = (m.a0 + m.jerk * m.t_v).norm() / a_max - 1.0 - 1e-9;
+  const double vj = m.jerk.norm() / j_max - 1.0;
+  return std::max(va, vj);
+}
+
+double smallest_settle_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                           const Eigen::Vector3d& v_des, double a_max, double j_max,
+                           double t_lo, double t_hi, bool* feasible) {
+  auto viol = [&](double t) {
+    return settle_violation(settle_primitive(v_n, a_n, v_des, t, a_max, j_max), a_max, j_max);
+  };
+  auto bisect = [](double lo, double hi, auto&& ok) {
+    for (int k = 0; k < 30 && hi - lo > 1e-4 * hi; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      if (ok(mid)) hi = mid;
+      else lo = mid;
+    }
+    return hi;
+  };
+  auto ok = [&](double t) { return viol(t) <= 1e-9; };
+  if (ok(t_lo)) {
+    if (feasible) *feasible = true;
+    return t_lo;
+  }
+  double prev = t_lo, t = t_lo;
+  while (t < t_hi) {
+    prev = t;
+    t = std::min(t * 1.4, t_hi);
+    if (ok(t)) {
+      if (feasible) *feasible = true;
+      return bisect(prev, t, ok);
+    }
+  }
+  // Infeasible (|a_n| > a_max): the fastest jerk-limited primitive.
+  if (feasible) *feasible = false;
+  auto jerk_ok = [&](double tt) {
+    return settle_primitive(v_n, a_n, v_des, tt, a_max, j_max).jerk.norm() <= j_max * (1 + 1e-9);
+  };
+  if (jerk_ok(t_lo)) return t_lo;
+  prev = t = t_lo;
+  while (t < t_hi) {
+    prev = t;
+    t = std::min(t * 1.4, t_hi);
+    if (jerk_ok(t)) return bisect(prev, t, jerk_ok);
+  }
+  return t_hi;
+}
+
 }  // namespace dynavoid::planner

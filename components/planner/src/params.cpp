@@ -111,6 +111,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   s.get("speed_margin", p.solver.speed_margin);
   s.get("settle_dv", p.solver.settle_dv);
   s.get("settle_adaptive", p.solver.settle_adaptive);
+  s.get("settle_segment", p.solver.settle_segment);
   s.finish();
 
   runtime::ParamReader f = r.child("frontend");

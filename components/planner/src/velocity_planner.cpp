@@ -31,6 +31,22 @@ double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Ve
   return std::min(t, params_.solver.t_v_max);
 }
 
+MotionPrimitive VelocityPlanner::transition(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                                            const Eigen::Vector3d& v_des) const {
+  if (params_.solver.settle_segment) {
+    const double t = smallest_settle_t_v(v_n, a_n, v_des, params_.a_max, params_.j_max,
+                                         params_.solver.t_v_min, params_.solver.t_v_max);
+    return settle_primitive(v_n, a_n, v_des, t, params_.a_max, params_.j_max);
+  }
+  MotionPrimitive m;
+  m.v0 = v_n;
+  m.a0 = a_n;
+  m.v_des = v_des;
+  m.t_v = estimate_t_v(v_n, a_n, v_des);
+  if (m.t_v > 0) m.jerk = jerk_for(v_n, a_n, v_des, m.t_v);
+  return m;
+}
+
 void VelocityPlanner::build_pyramids(std::vector<ForbiddenPyramid>& out,
                                      const Eigen::Vector3d& apex, double t_shift) {
   const double r = params_.r_safe();  // eq. 19
@@ -65,15 +81,15 @@ bool VelocityPlanner::reachable(const Eigen::Vector3d& v) const {
 bool VelocityPlanner::in_band(const Eigen::Vector3d& v) const {
   // Altitude band [z_min, z_max]: along the transition to v (the lag of eq. 16-17, the
   // same closed form as the lag compensation) and then at v over the horizon.
-  const double t_v = estimate_t_v(v_cur_, a_cur_, v);
-  const Eigen::Vector3d J = t_v > 0 ? jerk_for(v_cur_, a_cur_, v, t_v) : Eigen::Vector3d::Zero();
+  const MotionPrimitive tr = transition(v_cur_, a_cur_, v);
+  const double t_v = tr.duration();
   double z_lo = apex_.z(), z_hi = apex_.z();
   for (int k = 1; k <= 4; ++k) {
-    const double z = apex_.z() + displacement_eq17(v_cur_, a_cur_, J, t_v * k / 4.0).z();
+    const double z = apex_.z() + sample(tr, t_v * k / 4.0).p.z();
     z_lo = std::min(z_lo, z);
     z_hi = std::max(z_hi, z);
   }
-  const double z_end = apex_.z() + displacement_eq17(v_cur_, a_cur_, J, t_v).z();
+  const double z_end = apex_.z() + sample(tr, t_v).p.z();
   const double rest = std::max(0.0, params_.collision_horizon_s - t_v);
   z_lo = std::min(z_lo, z_end + std::min(0.0, v.z()) * rest);
   z_hi = std::max(z_hi, z_end + std::max(0.0, v.z()) * rest);
@@ -236,11 +252,11 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   // Lines 13-16: lag compensation.
   bool converged = params_.max_lag_iterations == 0;
   for (int it = 0; it < params_.max_lag_iterations; ++it) {
-    const double t_v = estimate_t_v(in.v_n, in.a_n, sel.v);
-    const Eigen::Vector3d J = t_v > 0 ? jerk_for(in.v_n, in.a_n, sel.v, t_v)
-                                      : Eigen::Vector3d::Zero();
+    // eq. 16-17 (with the settle segment: its whole duration and displacement)
+    const MotionPrimitive tr = transition(in.v_n, in.a_n, sel.v);
+    const double t_v = tr.duration();
     res.t_v_estimate = t_v;
-    res.d_uav = displacement_eq17(in.v_n, in.a_n, J, t_v);  // eq. 17
+    res.d_uav = sample(tr, t_v).p;
     res.lag_iterations = it + 1;
     build_pyramids(shifted_, in.p_hat + res.d_uav, t_v);
     use_shifted_ = true;

@@ -58,6 +58,15 @@ struct MotionPrimitive {
   Eigen::Vector3d v_des = Eigen::Vector3d::Zero();
   Eigen::Vector3d waypoint = Eigen::Vector3d::Zero();
   double yaw = 0;                                       ///< rad, ENU (0 = +x), NaN = free
+  /// Optional segments after the jerk phase: a hold at a_{n+1} = a0 + jerk t_v for
+  /// t_hold seconds, then a settle segment, constant jerk settle_jerk for t_settle
+  /// seconds, which takes the acceleration down to zero (both 0: the paper's single
+  /// segment).
+  double t_hold = 0;                                    ///< s, >= 0
+  Eigen::Vector3d settle_jerk = Eigen::Vector3d::Zero();
+  double t_settle = 0;                                  ///< s, >= 0
+  /// Time from t0 to the end of the last segment.
+  double duration() const { return t_v + t_hold + t_settle; }
 };
 
 /// Kinematic state sampled from a primitive at time t (see sample()).
@@ -69,11 +78,12 @@ struct KinematicState {
 };
 
 /// Samples the primitive at absolute time t. Before t0 it is held at the start
-/// state; in [t0, t0+t_v] the constant-jerk formulas; after t0+t_v the state moves
-/// on at the velocity and acceleration it has reached, with acceleration ramped
-/// out: the primitive's own end acceleration is a_{n+1} = a0 + j t_v, which is not
-/// in general zero, so after t_v we continue at constant velocity v(t_v) (which
-/// equals v_des when the solver met its constraint) with zero acceleration.
+/// state; in [t0, t0+t_v] the constant-jerk formulas of eq. 20; then t_hold at the
+/// acceleration reached; then the settle segment (constant jerk settle_jerk for
+/// t_settle, which takes the acceleration to zero); after that the state moves on at
+/// the velocity it has reached (v_des when the solver met its constraint) with zero
+/// acceleration. With t_hold = t_settle = 0 (the paper's primitive) the end
+/// acceleration a_{n+1} = a0 + j t_v, in general not zero, is dropped at t0+t_v.
 inline KinematicState sample(const MotionPrimitive& m, TimeS t) {
   KinematicState s;
   const double tau = t - m.t0;
@@ -90,9 +100,29 @@ inline KinematicState sample(const MotionPrimitive& m, TimeS t) {
   s.a = m.a0 + m.jerk * tj;
   s.j = m.jerk;
   if (tau > m.t_v) {
-    s.p += s.v * (tau - m.t_v);
-    s.a.setZero();
-    s.j.setZero();
+    const double t_hold = m.t_hold > 0 ? m.t_hold : 0.0;
+    const double t_settle = m.t_settle > 0 ? m.t_settle : 0.0;
+    double rest = tau - m.t_v;
+    const double th = rest < t_hold ? rest : t_hold;
+    if (th > 0) {
+      s.p += s.v * th + 0.5 * s.a * th * th;
+      s.v += s.a * th;
+      s.j.setZero();
+    }
+    rest -= th;
+    const double ts = rest < t_settle ? rest : t_settle;
+    if (ts > 0) {
+      s.p += s.v * ts + 0.5 * s.a * ts * ts + m.settle_jerk * ts * ts * ts / 6.0;
+      s.v += s.a * ts + 0.5 * m.settle_jerk * ts * ts;
+      s.a += m.settle_jerk * ts;
+      s.j = m.settle_jerk;
+    }
+    rest -= ts;
+    if (rest > 0) {
+      s.p += s.v * rest;
+      s.a.setZero();
+      s.j.setZero();
+    }
   }
   return s;
 }

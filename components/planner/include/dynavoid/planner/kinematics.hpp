@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "dynavoid/common/types.hpp"
+
 namespace dynavoid::planner {
 
 /// Eq. 9: p̂_n = p_n + tau v_n + 1/2 tau^2 a_n with tau = t_pl + t_ct + t_pm.
@@ -50,5 +52,32 @@ Eigen::Vector3d displacement_eq17(const Eigen::Vector3d& v_n, const Eigen::Vecto
 inline Eigen::Vector3d displacement_eq18(const Eigen::Vector3d& v_obs, double t_v) {
   return v_obs * t_v;
 }
+
+/// The settle-segment primitive (solver.settle_segment, an extension of eq. 20): a
+/// constant-jerk phase of t_v that ends at a_{n+1} = a_e, then a settle segment that
+/// ramps a_e to zero at j_max (t_settle = |a_e| / j_max), ending exactly at v_des with
+/// zero acceleration. The equality of eq. 20 becomes
+///   v_n + (a_n + a_e) t_v / 2 + a_e |a_e| / (2 j_max) = v_des,
+/// so a_e is parallel to r = v_des - v_n - a_n t_v / 2 with
+///   |a_e| = 4 |r| / (t_v + sqrt(t_v^2 + 8 |r| / j_max)),
+/// and J_n = (a_e - a_n) / t_v. When that |a_e| exceeds a_max, a_e = a_max r/|r| and
+/// a hold at a_e of t_hold = |r| / a_max - t_v / 2 - a_max / (2 j_max) > 0 makes up
+/// the rest (the jerk / constant acceleration / jerk profile of a time-optimal
+/// velocity change), so |a_{n+1}| <= a_max always holds and only |J_n| <= j_max
+/// depends on t_v. Returns the primitive from p0 = 0 at t0 = 0 (t_v > 0).
+MotionPrimitive settle_primitive(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                                 const Eigen::Vector3d& v_des, double t_v, double a_max,
+                                 double j_max);
+
+/// Violation of the paper's inequalities by a settle primitive:
+/// max(|a_{n+1}| / a_max, |J_n| / j_max) - 1 (<= 0: feasible).
+double settle_violation(const MotionPrimitive& m, double a_max, double j_max);
+
+/// Smallest t_v in [t_lo, t_hi] whose settle primitive meets |a_{n+1}| <= a_max and
+/// |J_n| <= j_max (geometric scan, then bisection). `feasible` is set false when none
+/// does; then the smallest t_v with |J_n| <= j_max is returned (or t_hi).
+double smallest_settle_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                           const Eigen::Vector3d& v_des, double a_max, double j_max,
+                           double t_lo, double t_hi, bool* feasible = nullptr);
 
 }  // namespace dynavoid::planner

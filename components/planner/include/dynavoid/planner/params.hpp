@@ -27,6 +27,10 @@ struct SolverParams {
   double speed_margin = 0.05;   ///< speed along the primitive <= v_max (1 + margin)
   double settle_dv = 0.2;       ///< m/s, overshoot bound of v_des (see a_end_max); 0: off
   bool settle_adaptive = true;  ///< opposing acceleration not counted against the bound (see a_end_bound)
+  /// The primitive gets a settle segment that ramps a_{n+1} to zero at j_max and ends
+  /// exactly at v_des (kinematics.hpp settle_primitive); |a_{n+1}| <= a_max as in the
+  /// paper, settle_dv / settle_adaptive unused. false: the paper's single segment.
+  bool settle_segment = true;
 };
 
 /// Waypoint front-end (heuristic angular search over static obstacles), YAML `frontend`.
@@ -78,7 +82,7 @@ struct PlannerParams {
   /// (horizontally) away from the direction to w_p, the camera has not looked where the
   /// vehicle is going, so |v'_des| <= blind_speed until the yaw has turned. 0 disables.
   double view_half_angle_deg = 42.6;   ///< deg, half the camera's horizontal FOV
-  double blind_speed = 0.0;            ///< m/s, |v'_des| cap outside the view; 0: off (default)
+  double blind_speed = 0.5;            ///< m/s, |v'_des| cap outside the view; 0: off
   SolverParams solver;
   FrontEndParams frontend;
 

@@ -21,6 +21,16 @@
 // settle_dv) (2.83 m/s^2) bounds that overshoot in every direction. It makes large
 // velocity changes slower (t_v >= 2 |dv| / 2.83) but was the setting that kept the
 // closed-loop crossing test collision-free (README, performance).
+// Extension 4 (solver.settle_segment, default): the primitive gets a second segment
+// that ramps a_{n+1} to zero at j_max, and the equality targets v_des at its end
+// (kinematics.hpp settle_primitive). The overshoot that extensions 2 and 3 bound is
+// then zero by construction, so |a_{n+1}| <= a_max (the paper's bound) replaces the
+// settle bound, and a hold at a_max covers changes a single jerk phase cannot (the
+// accelerating the wrong way at a_max case, where eq. 20 has no feasible t_v at all);
+// the time term of the cost is the time to reach v_des, T = t_v + t_hold + t_settle,
+// and p_end is the primitive's own position at K T. The unknown is still t_v alone.
+// Without it a large velocity change ran at about half the settle bound
+// (t_v >= 2 |dv| / 2.83 s): a reversal of 4 m/s took 2.8 s; with it, 1.3 s.
 // When no t_v meets the constraints (e.g. |a_n| > a_max, or v_n = v_des with a large
 // a_n) the fallback is the smallest t_v with ||J|| <= j_max: ramp a_n down as fast as
 // the jerk limit allows.
@@ -98,10 +108,15 @@ class PrimitiveSolver {
     double inv_line = 0;  // 1 / |w_p - p̂_n| (0: no line)
     double v_lim = 0;     // speed bound along the primitive (extension, see solve())
     double a_end_max = 0; // bound on |a_{n+1}|, PlannerParams::a_end_max
+    bool settle = false;  // solver.settle_segment
   };
+  /// The primitive of the current problem at t_v (one or two segments).
+  MotionPrimitive make(double t_v) const;
   double d_trj(double t_v) const;
+  double d_trj_of(const MotionPrimitive& m) const;
   double violation(double t_v) const;
-  double speed_violation(double t_v) const;
+  double accel_violation(const MotionPrimitive& m) const;
+  double speed_violation(const MotionPrimitive& m) const;
   void set_problem(const PrimitiveStart& start, const Eigen::Vector3d& v_des,
                    const Eigen::Vector3d& w_p);
   void fill(PrimitiveSolution& s, const PrimitiveStart& start, double t_v) const;

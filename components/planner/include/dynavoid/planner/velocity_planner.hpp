@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "dynavoid/common/types.hpp"
 #include "dynavoid/planner/forbidden_pyramid.hpp"
 #include "dynavoid/planner/params.hpp"
 
@@ -83,9 +84,14 @@ class VelocityPlanner {
 
   VelocityPlanResult plan(const VelocityPlanInput& in);
 
-  /// Closed-form lag estimate used in step 5.
+  /// Closed-form lag estimate of the single-segment primitive (eq. 16 and the a_end bound).
   double estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
                       const Eigen::Vector3d& v_des) const;
+  /// The transition the lag compensation and the altitude band assume (from p0 = 0,
+  /// t0 = 0): with solver.settle_segment the fastest settle primitive (its duration
+  /// t_v + t_settle is the lag), else t_v = estimate_t_v and J from eq. 20's equality.
+  MotionPrimitive transition(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
+                             const Eigen::Vector3d& v_des) const;
 
   /// The pyramids of the last plan() at the compensated positions, in distance order.
   std::span<const ForbiddenPyramid> pyramids() const { return base_; }
