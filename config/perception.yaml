@@ -16,11 +16,22 @@ s_c: 3                    # consecutive static classifications that drop a track
 dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
 dynamic_release: 3        # consecutive static classifications that make a dynamic track static
                           # again (then S_c applies); 0: dynamic while tracked
+dynamic_hold_travel: 0.3  # m, no release while the track point moved more than this over its
+                          # kept samples (~1 s): a mover slowing to turn; 0: off
+reid_max_feature_distance: 0.2  # re-identification: an unmatched cluster this close (eq. 1
+                          # feature distance) to a lost dynamic track (coasting, or deleted less
+                          # than reid_time ago) within reid_gate continues it; 0: off
+reid_gate: 2.0            # m, around the lost track's prediction or last observation
+reid_time: 1.0            # s, how long a deleted dynamic track can be re-identified
+position_update_without_velocity: true  # a matched cluster without a velocity observation
+                          # still corrects the filter's position; false: prediction (eq. 6)
 use_feature_vector: true  # match by feature distance (eq. 1) inside the d_m gate; false: nearest
 use_track_point: true     # velocity from the track point; false: from the cluster mean
 track_point_bearing: cluster  # track point: depth = mean camera z of the n_c closest points of
                           # the middle part; bearing from: closest (their centre, the paper),
                           # middle (middle part's centroid), cluster (overlap points' centroid)
+track_point_depth_fraction: 1.0  # track point depth = mean camera z of the closest
+                          # max(n_c, this share) of the middle part's points; 0: n_c closest (paper)
 max_count_change: 0.15    # pairs whose cluster sizes differ by more than this share give no
                           # velocity observation (merge/split/occlusion); 0: off
 gate_last_observation: true   # matching gate d_m also around the last observed position

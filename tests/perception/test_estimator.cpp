@@ -3,6 +3,7 @@
 // track point bearing, observed-position completion, count guard, second gate,
 // manoeuvre reset, dynamic release, seen-through coasting deletion.
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,10 @@ PerceptionParams paper() {
   p.coast_clear_misses = 0;
   p.kf.maneuver_nis = 0;
   p.dynamic_release = 0;
+  p.dynamic_hold_travel = 0;
+  p.reid_max_feature_distance = 0;
+  p.position_update_without_velocity = false;
+  p.track_point_depth_fraction = 0;
   p.dynamic_confirm = 2;
   return p;
 }
@@ -245,6 +250,60 @@ TEST(PerceptionKalman, CovarianceResetKeepsTheLargerPositionUncertainty) {
   EXPECT_NEAR((kf.P() - want).norm(), 0.0, 1e-12);
 }
 
+TEST(PerceptionKalman, PositionOnlyUpdateByHand) {
+  // GIVEN x = 0, P = diag(1, 1, 1, 2, 2, 2) with cov(px, vx) = 0.5, R_pp = I
+  ConstantVelocityKf kf;
+  Mat6 p = Mat6::Identity();
+  p.diagonal() << 1, 1, 1, 2, 2, 2;
+  p(0, 3) = p(3, 0) = 0.5;
+  kf.init(Vec6::Zero(), p);
+  Mat6 r = Mat6::Identity();
+  r(3, 3) = r(4, 4) = r(5, 5) = 100;  // the velocity block is not used
+  // WHEN the position (1, 0, 0) is observed
+  kf.update_position(Eigen::Vector3d(1, 0, 0), r);
+  // THEN S_x = 2: K_px = 1/2, K_vx = 0.5/2; x = (0.5, 0, 0, 0.25, 0, 0)
+  Vec6 want;
+  want << 0.5, 0, 0, 0.25, 0, 0;
+  EXPECT_NEAR((kf.x() - want).norm(), 0.0, 1e-12);
+  // and P_pxpx = 1 - 1/2, P_pxvx = 0.5 - 0.5/2, P_vxvx = 2 - 0.25 * 0.5, P_pypy = 1/2
+  EXPECT_NEAR(kf.P()(0, 0), 0.5, 1e-12);
+  EXPECT_NEAR(kf.P()(0, 3), 0.25, 1e-12);
+  EXPECT_NEAR(kf.P()(3, 0), 0.25, 1e-12);
+  EXPECT_NEAR(kf.P()(3, 3), 1.875, 1e-12);
+  EXPECT_NEAR(kf.P()(1, 1), 0.5, 1e-12);
+  EXPECT_NEAR(kf.P()(4, 4), 2.0, 1e-12);
+}
+
+TEST(PerceptionEstimator, PositionUpdateWithoutVelocityKeepsAMatchedTrackOnItsCluster) {
+  double err[2] = {0, 0};
+  for (const bool pu : {false, true}) {
+    // GIVEN a dynamic face at 1 m/s that stops dead at frame 30 while every displacement
+    // pair is voided (its size changes by 30 % every 6 frames, d_t, from then on)
+    PerceptionParams p = paper();
+    p.max_count_change = 0.15;
+    p.position_update_without_velocity = pu;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    for (int k = 0; k <= 50; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> pts;
+      const double y = -0.5 + std::min(t, 1.0);
+      const double h = k < 30 ? 0.25 : ((k / 6) % 2 ? 0.25 : 0.35);
+      add_front_face(pts, 4.0, y, 1.0, 0.25, h, 0.05, 200, 200, 40);
+      per.process(cloud_at(t, pts), cam, intrinsics());
+    }
+    ASSERT_EQ(per.tracker().tracks().size(), 1u) << pu;
+    const auto& tr = per.tracker().tracks()[0];
+    ASSERT_EQ(tr.cls, ObstacleClass::kDynamic) << pu;
+    err[pu] = std::abs(tr.kf.position().y() - 0.5);
+  }
+  std::printf("filter position error 0.67 s after the stop: %.3f m without, %.3f m with\n", err[0], err[1]);
+  // THEN without it the filter runs on with its velocity; with it, it stays near the
+  // cluster
+  EXPECT_GT(err[0], 0.3);
+  EXPECT_LT(err[1], 0.15);
+}
+
 TEST(PerceptionEstimator, DynamicReleaseReturnsAStoppedObstacleToTheMap) {
   for (const int release : {0, 3}) {
     // GIVEN a face moving at 1 m/s for 1 s, then standing still for 1 s
@@ -271,6 +330,140 @@ TEST(PerceptionEstimator, DynamicReleaseReturnsAStoppedObstacleToTheMap) {
       EXPECT_GE(per.tracker().counters().dropped_static, 1u);
     }
   }
+}
+
+TEST(PerceptionEstimator, DynamicHoldTravelKeepsAStoppingMoverDynamicForATurn) {
+  for (const double hold : {0.0, 0.3}) {
+    // GIVEN a face moving at 1 m/s for 1 s, then standing still (release 3)
+    PerceptionParams p = paper();
+    p.dynamic_release = 3;
+    p.dynamic_hold_travel = hold;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    bool at_stop_plus_03 = false;
+    for (int k = 0; k <= 66; ++k) {
+      const double t = k * kFrame;
+      per.process(face_at(t, -0.5 + std::min(t, 1.0)), cam, intrinsics());
+      if (k == 30) ASSERT_TRUE(any_dynamic(per.obstacles())) << hold;
+      if (k == 39) at_stop_plus_03 = any_dynamic(per.obstacles());
+    }
+    if (hold == 0) {
+      // THEN without the hold it is static 0.3 s after it stopped (a turn, a pause)
+      EXPECT_FALSE(at_stop_plus_03);
+    } else {
+      // THEN with it, it is still dynamic 0.3 s after it stopped (it moved 0.7 m over
+      // its kept samples), and once its samples span the rest only, it is released
+      EXPECT_TRUE(at_stop_plus_03);
+    }
+    EXPECT_FALSE(any_dynamic(per.obstacles())) << hold;
+    EXPECT_GE(per.tracker().counters().dropped_static, 1u) << hold;
+  }
+}
+
+TEST(PerceptionEstimator, TrackPointDepthFromAShareOfTheMiddlePartIgnoresASwingingLimb) {
+  double spread[2] = {0, 0};
+  int fast_obs[2] = {0, 0};
+  const double fractions[2] = {0.0, 1.0};
+  for (int m = 0; m < 2; ++m) {
+    // GIVEN a static 0.6 x 0.6 face 5 m ahead with a small patch (9 points, a limb)
+    // 0.2 m in front of its centre, there for 6 frames and away for 6 (d_t apart)
+    PerceptionParams p = paper();
+    p.track_point_bearing = TrackPointBearing::kCluster;
+    p.track_point_depth_fraction = fractions[m];
+    p.s_c = 1000;  // keep the track, to watch its track point
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 60; ++k) {
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 5.0, 0.0, 1.0, 0.3, 0.3, 0.05, 150, 120, 90);
+      if ((k / 6) % 2 == 0) add_front_face(pts, 4.8, 0.0, 1.0, 0.05, 0.05, 0.05, 150, 120, 90);
+      per.process(cloud_at(k * kFrame, pts), cam, intrinsics());
+      ASSERT_EQ(per.clusters().size(), 1u) << k;
+      ASSERT_EQ(per.tracker().tracks().size(), 1u);
+      const auto& tr = per.tracker().tracks()[0];
+      fast_obs[m] += tr.has_velocity_obs && tr.velocity_obs.norm() > p.v_dy ? 1 : 0;
+      const double x = per.clusters()[0].track_point.x();
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    spread[m] = hi - lo;
+  }
+  // THEN the n_c closest points' depth jumps with the limb (9 of the 12 at 0.2 m in
+  // front: 0.15 m, 0.75 m/s over d_t)
+  // and the face reads moving; the middle part's mean depth moves by 9/49 of it
+  EXPECT_GT(spread[0], 0.12);
+  EXPECT_GT(fast_obs[0], 10);
+  EXPECT_LT(spread[1], 0.05);
+  EXPECT_EQ(fast_obs[1], 0);
+}
+
+namespace {
+// A yellow (or, with other_colour, blue) 0.5 x 0.5 face 4 m ahead at lateral y.
+Cloud coloured_face_at(double t, double y, bool other_colour) {
+  std::vector<PointRGB> pts;
+  if (other_colour)
+    add_front_face(pts, 4.0, y, 1.0, 0.25, 0.25, 0.05, 40, 60, 220);
+  else
+    add_front_face(pts, 4.0, y, 1.0, 0.25, 0.25, 0.05, 200, 200, 40);
+  return cloud_at(t, pts);
+}
+
+struct ReidResult {
+  bool dynamic_at_return = false;  ///< reported dynamic 2 frames after it reappeared
+  std::uint32_t id_before = 0, id_after = 0;
+  double vy_at_return = 0;
+  std::uint64_t reidentified = 0;
+};
+
+// A face moving at 1 m/s along +y, seen for 1 s, unseen for 0.9 s (longer than t_kf:
+// its track is deleted), seen again where it has moved to.
+ReidResult run_reid(double max_feature_distance, bool other_colour) {
+  PerceptionParams p = paper();
+  p.reid_max_feature_distance = max_feature_distance;
+  p.dynamic_confirm = 6;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  ReidResult r;
+  for (int k = 0; k <= 62; ++k) {
+    const double t = k * kFrame, y = -1.0 + t;
+    if (k >= 30 && k < 57) {
+      per.process(cloud_at(t, {}), cam, intrinsics());
+      continue;
+    }
+    const ObstacleSet& s = per.process(coloured_face_at(t, y, k >= 57 && other_colour), cam, intrinsics());
+    if (k == 29 && !s.obstacles.empty()) r.id_before = s.obstacles[0].id;
+    if (k == 58) {
+      r.dynamic_at_return = any_dynamic(s);
+      for (const auto& o : s.obstacles)
+        if (o.point_count > 0) r.id_after = o.id, r.vy_at_return = o.velocity.y();
+    }
+  }
+  r.reidentified = per.tracker().counters().reidentified;
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, ReidentificationContinuesALostDynamicTrack) {
+  // GIVEN a dynamic face lost for 0.9 s (deleted after t_kf) that reappears
+  // WHEN re-identification is off THEN it is a new, unknown track for a while
+  const ReidResult off = run_reid(0.0, false);
+  ASSERT_NE(off.id_before, 0u);
+  EXPECT_FALSE(off.dynamic_at_return);
+  EXPECT_NE(off.id_after, off.id_before);
+  EXPECT_EQ(off.reidentified, 0u);
+  // WHEN on THEN the same face continues its track: same id, dynamic at once, with
+  // the filter velocity it had
+  const ReidResult on = run_reid(0.1, false);
+  EXPECT_TRUE(on.dynamic_at_return);
+  EXPECT_EQ(on.id_after, on.id_before);
+  EXPECT_NEAR(on.vy_at_return, 1.0, 0.3);
+  EXPECT_EQ(on.reidentified, 1u);
+  // WHEN another obstacle (another colour) appears there THEN it is not taken for it
+  const ReidResult other = run_reid(0.1, true);
+  EXPECT_FALSE(other.dynamic_at_return);
+  EXPECT_NE(other.id_after, other.id_before);
+  EXPECT_EQ(other.reidentified, 0u);
 }
 
 TEST(PerceptionEstimator, SeenThroughCoastingTrackIsDeletedAnOccludedOneCoasts) {

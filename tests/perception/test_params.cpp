@@ -62,6 +62,12 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.s_c, d.s_c);
   EXPECT_EQ(p.dynamic_confirm, d.dynamic_confirm);
   EXPECT_EQ(p.dynamic_release, d.dynamic_release);
+  EXPECT_EQ(p.dynamic_hold_travel, d.dynamic_hold_travel);
+  EXPECT_EQ(p.reid_max_feature_distance, d.reid_max_feature_distance);
+  EXPECT_EQ(p.reid_gate, d.reid_gate);
+  EXPECT_EQ(p.reid_time, d.reid_time);
+  EXPECT_EQ(p.position_update_without_velocity, d.position_update_without_velocity);
+  EXPECT_EQ(p.track_point_depth_fraction, d.track_point_depth_fraction);
   EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);
   EXPECT_EQ(p.max_count_change, d.max_count_change);
   EXPECT_EQ(p.gate_last_observation, d.gate_last_observation);
@@ -111,6 +117,12 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"v_dy", [](PerceptionParams& p) { p.v_dy = -1; }},
       {"s_c", [](PerceptionParams& p) { p.s_c = 0; }},
       {"dynamic_confirm", [](PerceptionParams& p) { p.dynamic_confirm = 0; }},
+      {"dynamic_hold_travel", [](PerceptionParams& p) { p.dynamic_hold_travel = -0.1; }},
+      {"reid_max_feature_distance", [](PerceptionParams& p) { p.reid_max_feature_distance = -1; }},
+      {"reid_gate", [](PerceptionParams& p) { p.reid_gate = 0; }},
+      {"reid_time", [](PerceptionParams& p) { p.reid_time = 0; }},
+      {"track_point_depth_fraction", [](PerceptionParams& p) { p.track_point_depth_fraction = 1.5; }},
+      {"track_point_depth_fraction", [](PerceptionParams& p) { p.track_point_depth_fraction = -0.1; }},
       {"min_overlap_fraction", [](PerceptionParams& p) { p.min_overlap_fraction = 1.1; }},
       {"max_tracks", [](PerceptionParams& p) { p.max_tracks = 0; }},
       {"kf.q_diag", [](PerceptionParams& p) { p.kf.q_diag = {1, 1, 1, 1, 1}; }},
@@ -142,6 +154,9 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
 TEST(PerceptionParams, YamlOverridesAreRead) {
   const auto p = read_text(
       "d_m: 1.2\nn_c: 7\nuse_track_point: false\ndbscan: {eps: 0.25, min_pts: 10}\n"
+      "dynamic_hold_travel: 0.5\ntrack_point_depth_fraction: 0.25\n"
+      "reid_max_feature_distance: 0.3\nreid_gate: 1.5\nreid_time: 0.5\n"
+      "position_update_without_velocity: false\n"
       "kf: {q_diag: [1, 2, 3, 4, 5, 6]}\nstatic_map: {voxel_size: 0.1, enabled: false}\n");
   EXPECT_DOUBLE_EQ(p.d_m, 1.2);
   EXPECT_EQ(p.n_c, 7);
@@ -151,6 +166,12 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
   EXPECT_DOUBLE_EQ(p.kf.q_diag[5], 6.0);
   EXPECT_DOUBLE_EQ(p.static_map.voxel_size, 0.1);
   EXPECT_FALSE(p.static_map.enabled);
+  EXPECT_DOUBLE_EQ(p.dynamic_hold_travel, 0.5);
+  EXPECT_DOUBLE_EQ(p.track_point_depth_fraction, 0.25);
+  EXPECT_DOUBLE_EQ(p.reid_max_feature_distance, 0.3);
+  EXPECT_DOUBLE_EQ(p.reid_gate, 1.5);
+  EXPECT_DOUBLE_EQ(p.reid_time, 0.5);
+  EXPECT_FALSE(p.position_update_without_velocity);
   EXPECT_DOUBLE_EQ(p.t_kf, 0.7);  // untouched default
 }
 

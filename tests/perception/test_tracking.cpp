@@ -38,6 +38,10 @@ PerceptionParams paper(bool map = false) {
   p.coast_clear_misses = 0;
   p.kf.maneuver_nis = 0;
   p.dynamic_release = 0;
+  p.dynamic_hold_travel = 0;
+  p.reid_max_feature_distance = 0;
+  p.position_update_without_velocity = false;
+  p.track_point_depth_fraction = 0;
   return p;
 }
 
@@ -156,6 +160,28 @@ TEST(PerceptionTrackPoint, RecedingObstacleVelocityFromTrackPointNotMean) {
   }
   // while the cluster mean drifts with the growing side face
   EXPECT_GT(std::abs(vx_mean - 1.0), 0.3) << "mean velocity " << vx_mean;
+}
+
+TEST(PerceptionTrackPoint, RecedingObstacleVelocityWithTheProjectDefaults) {
+  // GIVEN the receding box of Fig. 4 WHEN tracked with the shipped track point
+  // (cluster bearing, middle part's depth) THEN its velocity along the view is the
+  // true one
+  // (the count guard off: the growing side face changes the size by more than 15 %
+  // over d_t, which voids the pair)
+  PerceptionParams p;
+  p.static_map.enabled = false;
+  p.max_count_change = 0;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  for (int k = 0; k <= 15; ++k) per.process(receding_scene(k * kFrame), cam, intrinsics());
+  ASSERT_EQ(per.tracker().tracks().size(), 1u);
+  const Track& tr = per.tracker().tracks()[0];
+  ASSERT_TRUE(tr.has_velocity_obs);
+  EXPECT_NEAR(tr.velocity_obs.x(), 1.0, 0.05);
+  // while its bearing, the centroid of all overlap points, follows the growing side
+  // face sideways (about 0.25 m/s here): the price of a steady bearing (README)
+  EXPECT_LT(std::abs(tr.velocity_obs.y()), 0.35);
+  EXPECT_GT(std::abs(tr.velocity_obs.y()), 0.1);
 }
 
 TEST(PerceptionClassification, StaticObstacleIsDroppedAfterScStaticClassifications) {

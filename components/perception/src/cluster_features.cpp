@@ -111,16 +111,24 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
   }
   if (!candidates_.empty()) {
     const std::size_t m = std::min<std::size_t>(candidates_.size(), static_cast<std::size_t>(p_.n_c));
-    std::nth_element(candidates_.begin(), candidates_.begin() + (m - 1), candidates_.end());
+    // Depth points: the n_c closest, or the closest track_point_depth_fraction of
+    // the candidates when that is more (nth_element on the larger count leaves the
+    // n_c closest among them unsorted, so they are selected again inside).
+    const std::size_t md = std::clamp<std::size_t>(
+        static_cast<std::size_t>(std::ceil(p_.track_point_depth_fraction *
+                                           static_cast<double>(candidates_.size()))),
+        m, candidates_.size());
+    std::nth_element(candidates_.begin(), candidates_.begin() + (md - 1), candidates_.end());
+    if (md > m) std::nth_element(candidates_.begin(), candidates_.begin() + (m - 1), candidates_.begin() + md);
     Eigen::Vector3d tp = Eigen::Vector3d::Zero();
     double z_closest = 0;
     for (std::size_t k = 0; k < m; ++k) {
       const auto& q = points[candidates_[k].second];
       tp += Eigen::Vector3d(q.x, q.y, q.z);
-      z_closest += candidates_[k].first;
     }
+    for (std::size_t k = 0; k < md; ++k) z_closest += candidates_[k].first;
     out.track_point = tp / static_cast<double>(m);
-    z_closest /= static_cast<double>(m);
+    z_closest /= static_cast<double>(md);
     if (p_.track_point_bearing != TrackPointBearing::kClosest) {
       // Bearing from a centroid, depth (camera z) from the n_c closest points: the
       // centroid moved along its viewing ray to the closest points' depth. On a flat

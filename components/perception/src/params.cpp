@@ -49,6 +49,11 @@ Validation PerceptionParams::validate() const {
       require_range("s_c", s_c, 1, 1e6),
       require_range("dynamic_confirm", dynamic_confirm, 1, 1e6),
       require_range("dynamic_release", dynamic_release, 0, 1e6),
+      require_non_negative("dynamic_hold_travel", dynamic_hold_travel),
+      require_non_negative("reid_max_feature_distance", reid_max_feature_distance),
+      require_positive("reid_gate", reid_gate),
+      require_positive("reid_time", reid_time),
+      require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
       require_range("coast_clear_misses", coast_clear_misses, 0, 1e6),
       require_non_negative("coast_clear_depth_margin", coast_clear_depth_margin),
@@ -91,6 +96,11 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("s_c", p.s_c);
   r.get("dynamic_confirm", p.dynamic_confirm);
   r.get("dynamic_release", p.dynamic_release);
+  r.get("dynamic_hold_travel", p.dynamic_hold_travel);
+  r.get("reid_max_feature_distance", p.reid_max_feature_distance);
+  r.get("reid_gate", p.reid_gate);
+  r.get("position_update_without_velocity", p.position_update_without_velocity);
+  r.get("reid_time", p.reid_time);
   r.get("use_feature_vector", p.use_feature_vector);
   r.get("use_track_point", p.use_track_point);
   if (r.has("track_point_bearing")) {
@@ -103,6 +113,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
       throw runtime::ConfigError(r.file(), r.key_path("track_point_bearing"),
                                  "must be closest, middle or cluster (got '" + b + "')");
   }
+  r.get("track_point_depth_fraction", p.track_point_depth_fraction);
   r.get("max_count_change", p.max_count_change);
   r.get("gate_last_observation", p.gate_last_observation);
   r.get("coast_clear_misses", p.coast_clear_misses);

@@ -26,7 +26,12 @@ Tracker::Tracker(const PerceptionParams& p) : p_(p) {
 
 void Tracker::predict(TimeS t) {
   const auto before = tracks_.size();
-  std::erase_if(tracks_, [&](const Track& tr) { return t - tr.last_matched > p_.t_kf; });
+  std::erase_if(tracks_, [&](const Track& tr) {
+    if (t - tr.last_matched <= p_.t_kf) return false;
+    remember_lost(tr);
+    return true;
+  });
+  std::erase_if(lost_, [&](const Track& tr) { return t - tr.t_filter > p_.reid_time; });
   counters_.deleted_unmatched += before - tracks_.size();
   for (auto& tr : tracks_) {
     const double dt = t - tr.t_filter;
@@ -79,6 +84,12 @@ void set_observation(Track& tr, const ClusterObservation& c, const Eigen::Vector
   tr.track_point_offset = (c.has_track_point ? c.track_point : c.position) - position;
   tr.point_count = c.point_count;
   tr.feature = c.feature;
+}
+// True when the track point moved more than `travel` between the oldest kept
+// sample and the newest (dynamic_hold_travel; false when off or too few samples).
+bool travelled(const Track& tr, double travel) {
+  if (travel <= 0 || tr.hist_size < 2) return false;
+  return (tr.sample(tr.hist_size - 1).track_point - tr.sample(0).track_point).norm() > travel;
 }
 }  // namespace
 
@@ -170,7 +181,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           tr.cls = ObstacleClass::kStatic;
           to_map = tr.static_count >= p_.s_c;
         }
-      } else if (p_.dynamic_release > 0 && tr.static_count >= p_.dynamic_release) {
+      } else if (p_.dynamic_release > 0 && tr.static_count >= p_.dynamic_release &&
+                 !travelled(tr, p_.dynamic_hold_travel)) {
         // A dynamic track seen static dynamic_release times in a row was a static
         // obstacle (or one that stopped): back to static, and the S_c rule applies.
         tr.cls = ObstacleClass::kStatic;
@@ -178,6 +190,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         to_map = tr.static_count >= p_.s_c;
       }
     }
+    if (!tr.has_velocity_obs && p_.position_update_without_velocity)
+      tr.kf.update_position(c.position, r_);
     set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.position);
     if (to_map) {
       // S_c rule: abandon the filter, forward the cluster to map fusion.
@@ -195,6 +209,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
   for (int k = 0; k < static_cast<int>(clusters.size()); ++k) {
     if (cluster_track_[k] >= 0) continue;
     const ClusterObservation& c = clusters[k];
+    if (reidentify(t, k, clusters[k])) continue;
     if (static_cast<int>(tracks_.size()) >= p_.max_tracks) {
       ++counters_.overflow;
       Track tmp;
@@ -221,6 +236,65 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tracks_.push_back(tr);
     ++counters_.created;
   }
+}
+
+void Tracker::remember_lost(const Track& tr) {
+  if (p_.reid_max_feature_distance <= 0 || !p_.use_feature_vector ||
+      tr.cls != ObstacleClass::kDynamic)
+    return;
+  if (lost_.size() >= static_cast<std::size_t>(Track::kHistory)) lost_.erase(lost_.begin());
+  lost_.push_back(tr);  // t_filter: the time its prediction refers to (the loss)
+}
+
+bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
+  // Re-identification is by the feature vector: off with use_feature_vector false.
+  if (p_.reid_max_feature_distance <= 0 || !p_.use_feature_vector) return false;
+  // Candidates: coasting dynamic tracks (index >= 0) and lost ones (-1 - index).
+  int best = 0;
+  double best_d = p_.reid_max_feature_distance;
+  const double gate2 = p_.reid_gate * p_.reid_gate;
+  const auto consider = [&](const Track& tr, int code) {
+    if (tr.cls != ObstacleClass::kDynamic) return;
+    // A lost track's prediction is taken forward to t (it stopped at its loss).
+    const Eigen::Vector3d pred = tr.kf.position() + tr.kf.velocity() * (t - tr.t_filter);
+    const double d2 = std::min((c.position - pred).squaredNorm(),
+                               (c.position - tr.last_observed).squaredNorm());
+    if (!(d2 < gate2)) return;
+    const double d = feature_distance(tr.feature, c.feature);
+    if (d < best_d) {
+      best_d = d;
+      best = code;
+    }
+  };
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i)
+    if (tracks_[i].cluster < 0) consider(tracks_[i], i + 1);
+  for (int i = 0; i < static_cast<int>(lost_.size()); ++i) consider(lost_[i], -1 - i);
+  if (best == 0) return false;
+  if (best < 0) {
+    // Re-create the deleted track with its id.
+    if (static_cast<int>(tracks_.size()) >= p_.max_tracks) return false;
+    tracks_.push_back(lost_[static_cast<std::size_t>(-1 - best)]);
+    lost_.erase(lost_.begin() + (-1 - best));
+    best = static_cast<int>(tracks_.size());
+  }
+  Track& tr = tracks_[static_cast<std::size_t>(best - 1)];
+  Vec6 x0;
+  x0 << c.position, tr.kf.velocity();
+  tr.kf.init(x0, p0_);
+  tr.t_filter = t;
+  tr.last_matched = t;
+  tr.t_maneuver = t;  // velocity from samples since now, at least maneuver_min_window old
+  tr.coast_misses = 0;
+  tr.static_count = 0;
+  tr.hist_head = tr.hist_size = 0;  // the samples were of the old cluster
+  tr.cluster = k;
+  tr.has_velocity_obs = false;
+  cluster_track_[k] = best - 1;
+  match_id_[k] = tr.id;
+  if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count});
+  set_observation(tr, c, c.position);
+  ++counters_.reidentified;
+  return true;
 }
 
 Obstacle Tracker::make_obstacle(const Track& tr) const {

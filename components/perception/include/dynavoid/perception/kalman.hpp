@@ -40,6 +40,18 @@ class ConstantVelocityKf {
     p_ = 0.5 * (p_ + p_.transpose()).eval();
   }
 
+  /// Position-only correction (not part of eq. 2-7: H = [I3 0], R = r's position
+  /// block), for a matched cluster that gives no velocity observation.
+  void update_position(const Eigen::Vector3d& z, const Mat6& r) {
+    const Eigen::Matrix3d s = p_.block<3, 3>(0, 0) + r.block<3, 3>(0, 0);
+    const Eigen::Matrix<double, 6, 3> k = p_.block<6, 3>(0, 0) * s.inverse();
+    x_ = x_ + k * (z - x_.head<3>());
+    Mat6 h = Mat6::Zero();
+    h.block<3, 3>(0, 0) = Eigen::Matrix3d::Identity();
+    p_ = (Mat6::Identity() - k * h.topRows<3>()) * p_;
+    p_ = 0.5 * (p_ + p_.transpose()).eval();
+  }
+
   /// Manoeuvre (not part of eq. 2-7): the state is uncertain again. P becomes p0,
   /// except that the position block keeps its own value when that is larger, so
   /// the next update follows the observation instead of the broken prediction.

@@ -70,6 +70,24 @@ struct PerceptionParams {
   /// Consecutive static classifications that turn a dynamic track static again
   /// (then the S_c rule applies); 0 = a dynamic track stays dynamic while tracked.
   int dynamic_release = 3;
+  /// A dynamic track whose track point moved more than this (m) between its oldest
+  /// kept displacement sample (about 1 s ago) and now is not released by
+  /// dynamic_release: a mover slowing down to turn has travelled, a static obstacle
+  /// with a jittering track point has not. 0 = off.
+  double dynamic_hold_travel = 0.3;
+  /// Re-identification: an unmatched cluster whose feature distance (eq. 1) to a lost
+  /// dynamic track (coasting this frame, or deleted less than reid_time ago) is below
+  /// this, and whose position is within reid_gate of that track's prediction or last
+  /// observation, continues it (its id, dynamic class and filter velocity; the
+  /// covariance reset to p0) instead of starting an unknown track. 0 = off; off too
+  /// when use_feature_vector is false (it is the feature vector's job).
+  double reid_max_feature_distance = 0.2;
+  double reid_gate = 2.0;  ///< m
+  /// A matched cluster without a velocity observation (count change, newly
+  /// appeared, no sample d_t old) still corrects the filter's position (H = [I 0]);
+  /// false: the filter keeps its prediction (eq. 6, second branch).
+  bool position_update_without_velocity = true;
+  double reid_time = 1.0;  ///< s
   bool use_feature_vector = true;  ///< match on feature distance (eq. 1) inside the d_m gate
   bool use_track_point = true;     ///< velocity from the track point, else from the cluster mean
   /// Where the track point's bearing (its position across the view) comes from; its
@@ -77,6 +95,10 @@ struct PerceptionParams {
   /// the n_c closest points (the paper, literally); kMiddle: the centroid of the
   /// middle part; kCluster: the centroid of the cluster's overlap points.
   TrackPointBearing track_point_bearing = TrackPointBearing::kCluster;
+  /// Track point depth (camera z): the mean of the closest max(n_c, this share of the
+  /// middle part's candidates); 0 = the n_c closest only (the paper). A share of the
+  /// front surface is a steadier depth than the n_c closest voxels (a swinging limb).
+  double track_point_depth_fraction = 1.0;
   /// Displacement pairs whose cluster sizes differ by more than this fraction of
   /// the larger are no velocity observation (merge, split, occlusion); 0 = off.
   double max_count_change = 0.15;

@@ -61,6 +61,7 @@ struct TrackerCounters {
   std::uint64_t count_change_rejected = 0;  ///< displacement pairs rejected by max_count_change
   std::uint64_t maneuvers = 0;          ///< velocity covariance resets (kf.maneuver_nis)
   std::uint64_t deleted_seen_through = 0;  ///< coasting tracks deleted by coast_clear_misses
+  std::uint64_t reidentified = 0;       ///< clusters that continued a lost dynamic track
 };
 
 class Tracker {
@@ -111,7 +112,11 @@ class Tracker {
       tr.coast_misses = seen_through(tr.kf.position()) ? tr.coast_misses + 1 : 0;
     }
     const auto before = tracks_.size();
-    std::erase_if(tracks_, [&](const Track& tr) { return tr.coast_misses >= p_.coast_clear_misses; });
+    std::erase_if(tracks_, [&](const Track& tr) {
+      if (tr.coast_misses < p_.coast_clear_misses) return false;
+      remember_lost(tr);
+      return true;
+    });
     counters_.deleted_seen_through += before - tracks_.size();
   }
 
@@ -133,6 +138,11 @@ class Tracker {
     int cluster;
   };
   Obstacle make_obstacle(const Track& tr) const;
+  /// Keeps a deleted dynamic track for re-identification (reid_max_feature_distance).
+  void remember_lost(const Track& tr);
+  /// Re-identification of unmatched cluster k: continues a coasting dynamic track or
+  /// re-creates a recently deleted one. True when it did.
+  bool reidentify(TimeS t, int k, const ClusterObservation& c);
 
   const PerceptionParams& p_;
   Mat6 q_ = Mat6::Zero(), r_ = Mat6::Zero(), p0_ = Mat6::Zero();
@@ -142,6 +152,7 @@ class Tracker {
   std::vector<std::uint32_t> match_id_;
   std::vector<int> to_map_;
   std::vector<Obstacle> retired_;
+  std::vector<Track> lost_;                 // deleted dynamic tracks, last_matched = loss time
   std::uint32_t next_id_ = 1;
   TrackerCounters counters_;
 };
