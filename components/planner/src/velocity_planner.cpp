@@ -21,6 +21,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
   shifted_.reserve(kReserve);
   vobs_.reserve(kReserve);
   cands_.reserve(16 * kReserve);
+  order_cands_.reserve(16 * kReserve);
 }
 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
@@ -100,7 +101,9 @@ bool VelocityPlanner::in_band(const Eigen::Vector3d& v) const {
 }
 
 void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source) {
-  if (!reachable(v)) return;
+  // The reachable set's speed bound here; its altitude band (a transition per
+  // candidate, the costly part) only for the candidates the selection reaches.
+  if (!(v.norm() <= params_.v_max * (1 + 1e-9))) return;
   const int n = static_cast<int>(order_.size());
   const double w = params_.current_velocity_weight;
   const double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
@@ -162,13 +165,22 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
       for (int i = 0; i < np; ++i) add_candidate(props[i].v_rel + vobs_[k], src);
     }
   }
-  // Fewest dropped obstacles first, then the minimal acceleration cost.
+  // Fewest dropped obstacles first, then the minimal acceleration cost; the first in
+  // that order that is also reachable (in the altitude band).
+  order_cands_.clear();
+  for (std::size_t c = 0; c < cands_.size(); ++c)
+    if (cands_[c].max_active >= min_active) order_cands_.push_back(static_cast<int>(c));
+  std::sort(order_cands_.begin(), order_cands_.end(), [&](int a, int b) {
+    const Candidate &ca = cands_[a], &cb = cands_[b];
+    if (ca.max_active != cb.max_active) return ca.max_active > cb.max_active;
+    if (ca.cost != cb.cost) return ca.cost < cb.cost;
+    return a < b;
+  });
   const Candidate* best = nullptr;
-  for (const Candidate& c : cands_) {
-    if (c.max_active < min_active) continue;
-    if (!best || c.max_active > best->max_active ||
-        (c.max_active == best->max_active && c.cost < best->cost))
-      best = &c;
+  for (int c : order_cands_) {
+    if (!reachable(cands_[c].v)) continue;
+    best = &cands_[c];
+    break;
   }
   if (best) {
     sel.found = true;

@@ -135,6 +135,7 @@ class VelocityPlanner {
   bool use_shifted_ = false;
   std::vector<Eigen::Vector3d> vobs_;        // by rank
   std::vector<Candidate> cands_;
+  std::vector<int> order_cands_;  // candidate indices in selection order
 };
 
 }  // namespace dynavoid::planner
