@@ -45,7 +45,8 @@ use_fov_overlap: true     # displacement only from points seen by both views (no
 min_overlap_fraction: 0.5 # share of a cluster inside the FOV overlap for a velocity sample
 max_tracks: 128           # bound on live tracks; clusters beyond are reported untracked (id 0)
 kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px py pz vx vy vz]
-  q_diag: [0.001, 0.001, 0.001, 0.0005, 0.0005, 0.0001]  # process noise per filter step, m^2, (m/s)^2
+  q_diag: [0.001, 0.001, 0.001, 0.002, 0.002, 0.0001]  # process noise per filter step, m^2, (m/s)^2;
+                          # q_v = (sigma_a dt)^2 with sigma_a ~1.3 m/s^2 at 30 Hz (turnarounds 2-3 m/s^2)
   r_diag: [0.005, 0.005, 0.005, 0.04, 0.04, 0.2]     # observation noise, m^2, (m/s)^2 (vz: gait)
   p0_diag: [0.01, 0.01, 0.01, 1.0, 1.0, 0.01]      # initial covariance of a new track
   maneuver_nis: 16.0      # velocity innovation gate (NIS, 3 dof) beyond which P is reset to p0; 0: off

@@ -19,7 +19,7 @@ struct DbscanParams {
 /// Kalman filter noise (eq. 3, 4). Diagonals, order [px py pz vx vy vz]; Q is per
 /// filter step (the paper's constant "error matrix"), R per observation.
 struct KalmanParams {
-  std::vector<double> q_diag{1e-3, 1e-3, 1e-3, 5e-4, 5e-4, 1e-4};   ///< m^2, (m/s)^2
+  std::vector<double> q_diag{1e-3, 1e-3, 1e-3, 2e-3, 2e-3, 1e-4};   ///< m^2, (m/s)^2
   std::vector<double> r_diag{5e-3, 5e-3, 5e-3, 4e-2, 4e-2, 0.2};    ///< m^2, (m/s)^2
   std::vector<double> p0_diag{1e-2, 1e-2, 1e-2, 1.0, 1.0, 1e-2};    ///< initial P
   /// Manoeuvre gate on a dynamic track's velocity innovation (normalised innovation
