@@ -65,6 +65,45 @@ TEST(BridgeSetpoint, AfterTvConstantVelocityNoAcceleration) {
   expect_arr(sp.jerk, 0, 0, 0);
 }
 
+TEST(BridgeSetpoint, HoldAndSettleSegmentsSampled) {
+  // GIVEN the planner's settle primitive from rest to 3 m/s along E x: jerk 20 for
+  // 0.3 s (a = 6), hold at 6 m/s^2 for 0.2 s, settle at jerk -20 for 0.3 s
+  MotionPrimitive m;
+  m.t0 = 10.0;
+  m.jerk = Vector3d(20, 0, 0);
+  m.t_v = 0.3;
+  m.t_hold = 0.2;
+  m.settle_jerk = Vector3d(-20, 0, 0);
+  m.t_settle = 0.3;
+  m.v_des = Vector3d(3, 0, 0);
+  m.yaw = std::nan("");
+  BridgeParams p;
+  p.t_ct = 0.01;
+  SetpointGenerator gen(p);
+  gen.reset(0.0, 10.0);
+  // WHEN tracked at now = 10.39 (tau = 0.4 s, 0.1 s into the hold): after the jerk
+  //   phase p = 20 0.3^3 / 6 = 0.09, v = 0.9; then p += 0.9 0.1 + 3 0.01 = 0.21, v = 1.5
+  const Px4TrajectorySetpoint& a = gen.track(m, 10.39, 0.0);
+  expect_arr(a.position, 0, 0.21, 0, 1e-6);
+  expect_arr(a.velocity, 0, 1.5, 0, 1e-6);
+  expect_arr(a.acceleration, 0, 6, 0, 1e-6);
+  expect_arr(a.jerk, 0, 0, 0);
+  // AND at tau = 0.65 (0.15 s into the settle): after the hold p = 0.09 + 0.18 + 0.12 =
+  //   0.39, v = 2.1; then p += 2.1 0.15 + 3 0.0225 - 20 0.003375 / 6 = 0.37125, v = 2.775
+  const Px4TrajectorySetpoint& b = gen.track(m, 10.64, 0.0);
+  expect_arr(b.position, 0, 0.76125, 0, 1e-6);
+  expect_arr(b.velocity, 0, 2.775, 0, 1e-6);
+  expect_arr(b.acceleration, 0, 3, 0, 1e-6);
+  expect_arr(b.jerk, 0, -20, 0);
+  // AND after the settle (tau = 1.0): v_des, no acceleration; p(0.8) = 0.39 + 0.63 +
+  //   0.27 - 0.09 = 1.2, then 0.2 s at 3 m/s
+  const Px4TrajectorySetpoint& c = gen.track(m, 10.99, 0.0);
+  expect_arr(c.position, 0, 1.8, 0, 1e-6);
+  expect_arr(c.velocity, 0, 3, 0, 1e-6);
+  expect_arr(c.acceleration, 0, 0, 0);
+  expect_arr(c.jerk, 0, 0, 0);
+}
+
 TEST(BridgeSetpoint, BeforeT0HoldsTheStartState) {
   BridgeParams p;
   p.t_ct = 0.01;
