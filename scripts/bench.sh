@@ -44,7 +44,8 @@ if [ "$PAPER" = 1 ]; then
   }
   run crossing-oracle-dynamic config/scenarios/crossing-20.yaml
   run crossing-oracle-static config/scenarios/crossing-20.yaml --set planner.mode=static
-  run crossing-pipeline config/scenarios/crossing-20.yaml --set scenario.perception=pipeline
+  run crossing-pipeline config/scenarios/crossing-20.yaml --set scenario.perception=pipeline \
+      --set sim.clock_period_s=0.001  # 1 ms clock: e2e latency resolved to the millisecond
   run hover-full config/scenarios/perception-hover.yaml
   run hover-no-feature config/scenarios/perception-hover.yaml --set perception.use_feature_vector=false
   run hover-no-trackpoint config/scenarios/perception-hover.yaml --set perception.use_track_point=false
@@ -105,19 +106,26 @@ if loops:
 runs = sorted(glob.glob("bench/raw/run-*/report.json"))
 if runs:
     md += ["", "## The paper's tables (dynavoid-run)", "",
-           "| run | completed | collisions | a_mean | v_mean | l_traj | MOTA | MOTP | vel_err | t_opt p50 ms | e2e p50 ms |",
-           "|---|---|---|---|---|---|---|---|---|---|---|",
-           "| paper | | | 2.96 | 2.24 | 25.21 | 0.843 | 0.15 | 0.21 | 3.15 | |"]
+           "| run | completed | collisions | a_mean | v_mean | l_traj | MOTA | MOTP | vel_err | step p50 ms | t_opt p50 ms | e2e p50 / p99 ms | onboard CPU (cores) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+           "| paper | | 0 | 2.96 | 2.24 | 25.21 | 0.843 | 0.15 | 0.21 | | 3.15 | | |",
+           "| targets (issues 5, 6, 8) | | 0 | <= 2.96 | >= 2.24 | <= 25.21 | >= 0.90 | <= 0.10 | <= 0.15 | <= 0.3 | <= 0.1 | 5 / 10 | < 0.25 |"]
     for f in runs:
         r = json.load(open(f))
         tag = os.path.basename(os.path.dirname(f))[4:]
         out["runs"][tag] = r
         p = r.get("perception") or {}
         t = r.get("timing_ms") or {}
-        g = lambda v: "null" if v is None else (f"{v:.3g}" if isinstance(v, float) else str(v))
+        g = lambda v: "" if v is None else (f"{v:.3g}" if isinstance(v, float) else str(v))
+        procs = r.get("processes") or {}
+        onboard = [v.get("cpu_s") for k, v in procs.items() if k != "dynavoid-sim" and v.get("cpu_s") is not None]
+        sim_t = r.get("sim_time_s") or 0
+        cpu = sum(onboard) / sim_t if onboard and sim_t > 0 else None  # real_time_factor 1: sim s = wall s
+        r["onboard_cpu_cores"] = cpu
+        e2e = "" if t.get("e2e_p50") is None else f"{g(t.get('e2e_p50'))} / {g(t.get('e2e_p99'))}"
         md.append(f"| {tag} | {r.get('completed')} | {r.get('collisions')} | {g(r.get('a_mean'))} | {g(r.get('v_mean'))} | "
                   f"{g(r.get('l_traj_m'))} | {g(p.get('mota'))} | {g(p.get('motp_m'))} | {g(p.get('vel_err_mps'))} | "
-                  f"{g(t.get('t_opt_p50'))} | {g(t.get('e2e_p50'))} |")
+                  f"{g(t.get('planner_p50'))} | {g(t.get('t_opt_p50'))} | {e2e} | {g(cpu)} |")
 os.makedirs("bench", exist_ok=True)
 json.dump(out, open("bench/results.json", "w"), indent=2)
 open("bench/results.md", "w").write("\n".join(md) + "\n")
