@@ -4,7 +4,7 @@
 usage: plot_report.py RUN_DIR
 
 Reads the CSV series the evaluator writes (vehicle_path.csv, obstacles_true.csv,
-perception_error.csv, report.json) and writes top_view.png, speed_accel.png and,
+perception_error.csv, collisions.csv, report.json) and writes top_view.png, speed_accel.png and,
 for pipeline runs, perception_error.png; then appends the pictures to report.md.
 """
 import csv
@@ -39,6 +39,7 @@ def main(run_dir):
     path = read_csv(os.path.join(run_dir, "vehicle_path.csv"))
     obst = read_csv(os.path.join(run_dir, "obstacles_true.csv"))
     perr = read_csv(os.path.join(run_dir, "perception_error.csv"))
+    hits = read_csv(os.path.join(run_dir, "collisions.csv"))
     report = {}
     rp = os.path.join(run_dir, "report.json")
     if os.path.exists(rp):
@@ -56,11 +57,21 @@ def main(run_dir):
                 color="tab:red" if dyn else "tab:gray", lw=0.8, ms=4, alpha=0.5)
     if path:
         ax.plot(col(path, "x"), col(path, "y"), color="tab:blue", lw=1.5, label="vehicle")
+    if hits:
+        ground = [h for h in hits if h.get("nearest_id") == "0"]
+        other = [h for h in hits if h.get("nearest_id") != "0"]
+        if other:
+            ax.plot(col(other, "x"), col(other, "y"), "x", color="black", ms=8, mew=2,
+                    label="collision")
+        if ground:
+            ax.plot(col(ground, "x"), col(ground, "y"), "v", color="black", ms=7,
+                    label="ground strike")
+        ax.legend(loc="upper right", fontsize=8)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m, E)")
     ax.set_ylabel("y (m, E)")
-    ax.set_title("%s: top view (blue: vehicle, red: moving obstacles, grey: static); "
-                 "collisions %s" % (report.get("scenario", ""), report.get("collisions", "?")),
+    ax.set_title("%s: top view (blue: vehicle, red: moving obstacles, grey: static, "
+                 "x: collision); collisions %s" % (report.get("scenario", ""), report.get("collisions", "?")),
                  fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "top_view.png"), dpi=110)

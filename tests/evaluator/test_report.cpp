@@ -195,3 +195,45 @@ TEST(EvaluatorReport, MarkdownHasPaperNumbersAndOutputsAreWritten) {
   EXPECT_TRUE(mf.good());
   std::filesystem::remove_all(dir);
 }
+
+TEST(EvaluatorReport, CollisionsAreMarkedWhereTheSimCounterRises) {
+  // GIVEN the vehicle flying +x at 1.2 m past a walker (id 3) that it touches at t = 0.2,
+  // and a fall to the ground at t = 0.3 (the counter rises by 1, then by 1 again)
+  Evaluator e;
+  e.set_run_info({"marks", true, 1.0, false});
+  auto frame = [](double t, int count, Eigen::Vector3d p) {
+    GroundTruthFrame g;
+    g.stamp = t;
+    g.p = p;
+    g.sim_collisions = count;
+    GtObstacle w;
+    w.id = 3;
+    w.is_dynamic = true;
+    w.centroid = {1.0, 0.4, 0.9};
+    w.aabb_min = w.centroid - Eigen::Vector3d(0.25, 0.25, 0.9);
+    w.aabb_max = w.centroid + Eigen::Vector3d(0.25, 0.25, 0.9);
+    g.obstacles.push_back(w);
+    return g;
+  };
+  e.add_ground_truth(frame(0.0, 0, {0.0, 0, 1.2}));
+  e.add_ground_truth(frame(0.1, 0, {0.5, 0, 1.2}));
+  e.add_ground_truth(frame(0.2, 1, {1.0, 0, 1.2}));  // 0.15 m from the box: -0.1 clearance
+  e.add_ground_truth(frame(0.3, 2, {3.0, 0, 0.2}));  // far from the box, on the ground
+  e.add_ground_truth(frame(0.4, 2, {3.0, 0, 0.2}));
+  const Report r = e.finish();
+  EXPECT_EQ(r.collisions, 2);
+  const auto dir = std::filesystem::temp_directory_path() / "dynavoid_evaluator_marks";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(e.write_outputs(dir.string(), r), "");
+  std::ifstream f(dir / "collisions.csv");
+  std::string header, first, second, none;
+  std::getline(f, header);
+  std::getline(f, first);
+  std::getline(f, second);
+  EXPECT_EQ(header, "t,count,x,y,z,nearest_id,clearance_m");
+  // THEN one row per count, at the vehicle's position, naming the nearest obstacle
+  EXPECT_EQ(first.rfind("0.2,1,1,0,1.2,3,-0.1", 0), 0u) << first;
+  EXPECT_EQ(second.rfind("0.3,2,3,0,0.2,0,-0.05", 0), 0u) << second;
+  EXPECT_FALSE(std::getline(f, none));
+  std::filesystem::remove_all(dir);
+}

@@ -27,6 +27,19 @@ void Evaluator::add_ground_truth(const GroundTruthFrame& gt) {
       gt_waypoints_.push_back({gt.stamp, static_cast<std::uint32_t>(k)});
     sim_waypoints_ = std::max(sim_waypoints_, gt.sim_waypoints_reached);
   }
+  if (gt.sim_collisions > std::max(sim_collisions_, 0) && finite(gt.p)) {
+    // The counter went up: mark where, and what was nearest (the ground when it is
+    // nearer than every obstacle's AABB).
+    std::uint32_t nearest = 0;
+    double clearance = gt.p.z() - params_.vehicle_radius_m;
+    for (const auto& o : gt.obstacles) {
+      if (!finite(o.aabb_min) || !finite(o.aabb_max)) continue;
+      const double c = distance_to_aabb(gt.p, o.aabb_min, o.aabb_max) - params_.vehicle_radius_m;
+      if (c < clearance) clearance = c, nearest = o.id;
+    }
+    for (int k = std::max(sim_collisions_, 0); k < gt.sim_collisions; ++k)
+      collision_rows_.push_back({gt.stamp, k + 1, gt.p, nearest, clearance});
+  }
   if (gt.sim_collisions >= 0) sim_collisions_ = std::max(sim_collisions_, gt.sim_collisions);
   if (std::isfinite(gt.sim_min_clearance_m))
     min_clearance_reported_ =
@@ -244,6 +257,12 @@ std::string Evaluator::write_outputs(const std::string& dir, const Report& repor
       else f << ',';
       f << '\n';
     }
+  }));
+  chain(write("collisions.csv", [&](std::ofstream& f) {
+    f << "t,count,x,y,z,nearest_id,clearance_m\n";
+    for (const auto& c : collision_rows_)
+      f << c.t << ',' << c.count << ',' << c.p.x() << ',' << c.p.y() << ',' << c.p.z() << ','
+        << c.nearest_id << ',' << c.clearance_m << '\n';
   }));
   chain(write("perception_matches.csv", [&](std::ofstream& f) {
     f << "t,target_id,hypothesis_id,dist_m,vel_err_mps,mismatch,true_x,true_y,true_z,est_x,est_y,"

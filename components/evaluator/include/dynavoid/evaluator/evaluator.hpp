@@ -54,7 +54,8 @@ class Evaluator {
   Report finish();
 
   /// Writes report.json, report.md, vehicle_path.csv, obstacles_true.csv,
-  /// perception_error.csv, perception_matches.csv into dir (created if missing).
+  /// perception_error.csv, perception_matches.csv, collisions.csv into dir (created if
+  /// missing).
   /// Returns "" on success, else the reason (file and error).
   std::string write_outputs(const std::string& dir, const Report& report) const;
 
@@ -81,6 +82,15 @@ class Evaluator {
     TimeS t;
     MotMatch m;
   };
+  /// Where the sim's collision counter went up: the vehicle's true position and the
+  /// obstacle nearest to it then (0: the ground, as the sim counts it).
+  struct CollisionRow {
+    TimeS t;
+    int count;
+    Eigen::Vector3d p;
+    std::uint32_t nearest_id;
+    double clearance_m;
+  };
 
   EvaluatorParams params_;
   RunInfo info_;
@@ -103,6 +113,7 @@ class Evaluator {
   std::vector<ObstacleRow> obstacle_rows_;
   std::vector<FrameRow> frame_rows_;
   std::vector<MatchRow> match_rows_;
+  std::vector<CollisionRow> collision_rows_;
 };
 
 }  // namespace dynavoid::evaluator
