@@ -18,6 +18,9 @@ MACHINE="$(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /pro
 
 for b in build/bin/bench_*; do
   [ -x "$b" ] || continue
+  # Google Benchmarks only (bench_perception_scene is a scene replay that takes a
+  # scenario: it is not timed here)
+  "$b" --benchmark_list_tests >/dev/null 2>&1 || continue
   name=$(basename "$b")
   echo "bench: $name"
   "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
