@@ -5,17 +5,26 @@
 #   scripts/bench.sh --paper    also the paper's tables: crossing-20 (oracle: dynamic and
 #                               static planner; full pipeline) and perception-hover with
 #                               each ablation, through dynavoid-run (tens of minutes)
+#   scripts/bench.sh --report  only rewrite bench/results.* from what bench/raw holds
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PAPER=0
+PAPER=0 REPORT_ONLY=0
 [ "${1:-}" = "--paper" ] && PAPER=1
-scripts/setup.sh
-scripts/build.sh >/dev/null
+[ "${1:-}" = "--report" ] && REPORT_ONLY=1
 mkdir -p bench/raw
 PY=/usr/bin/python3
-COMMIT=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-MACHINE="$(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(uname -m), load $(cut -d' ' -f1-3 /proc/loadavg)"
+if [ "$REPORT_ONLY" = 0 ]; then
+  scripts/setup.sh
+  scripts/build.sh >/dev/null
+  COMMIT=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+  MACHINE="$(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(uname -m), load $(cut -d' ' -f1-3 /proc/loadavg)"
+  printf '%s\n%s\n' "$COMMIT" "$MACHINE" > bench/raw/meta.txt  # what was measured, where
+else
+  COMMIT=$(sed -n 1p bench/raw/meta.txt 2>/dev/null || echo unknown)
+  MACHINE=$(sed -n 2p bench/raw/meta.txt 2>/dev/null || echo unknown)
+fi
 
+if [ "$REPORT_ONLY" = 0 ]; then
 for b in build/bin/bench_*; do
   [ -x "$b" ] || continue
   # Google Benchmarks only (bench_perception_scene is a scene replay that takes a
@@ -54,6 +63,7 @@ if [ "$PAPER" = 1 ]; then
   run hover-no-trackpoint config/scenarios/perception-hover.yaml --set perception.use_track_point=false
   run hover-no-overlap config/scenarios/perception-hover.yaml --set egomotion.overlap=false
 fi
+fi  # REPORT_ONLY
 
 "$PY" - "$COMMIT" "$MACHINE" <<'PYEOF'
 import glob, json, os, sys
@@ -126,7 +136,8 @@ if runs:
         cpu = sum(onboard) / sim_t if onboard and sim_t > 0 else None  # real_time_factor 1: sim s = wall s
         r["onboard_cpu_cores"] = cpu
         e2e = "" if t.get("e2e_p50") is None else f"{g(t.get('e2e_p50'))} / {g(t.get('e2e_p99'))}"
-        md.append(f"| {tag} | {r.get('completed')} | {r.get('collisions')} | {g(r.get('a_mean'))} | {g(r.get('v_mean'))} | "
+        flew = r.get("l_traj_m") is not None  # hover runs have no flight figures
+        md.append(f"| {tag} | {r.get('completed')} | {r.get('collisions')} | {g(r.get('a_mean') if flew else None)} | {g(r.get('v_mean') if flew else None)} | "
                   f"{g(r.get('l_traj_m'))} | {g(p.get('mota'))} | {g(p.get('motp_m'))} | {g(p.get('vel_err_mps'))} | "
                   f"{g(t.get('planner_p50'))} | {g(t.get('t_opt_p50'))} | {e2e} | {g(cpu)} |")
 os.makedirs("bench", exist_ok=True)
