@@ -34,6 +34,8 @@ track_point_depth_fraction: 1.0  # track point depth = mean camera z of the clos
                           # max(n_c, this share) of the middle part's points; 0: n_c closest (paper)
 max_count_change: 0.15    # pairs whose cluster sizes differ by more than this share give no
                           # velocity observation (merge/split/occlusion); 0: off
+count_guard_max_camera_rate: 0.3   # rad/s, ... and turns slower than this (a turning camera clips clusters at the FOV edges); 0: no rate condition
+count_guard_max_camera_speed: 0.5  # m/s, the count guard only while the camera is slower (a moving camera changes cluster sizes by range and FOV clipping); 0: always. crossing-20 pipeline collisions: guard always 15, 13, 12; gated 13, 7; guard off 7, 6 (but hover MOTA 0.69)
 gate_last_observation: true   # matching gate d_m also around the last observed position
 coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
                           # before it is deleted ahead of t_kf; 0: coast for t_kf (paper)

@@ -175,6 +175,38 @@ TEST(PerceptionEstimator, CountGuardIgnoresAMergeAsADisplacement) {
   EXPECT_GT(rejected[1], 3u);
 }
 
+TEST(PerceptionEstimator, CountGuardHoldsOnlyWhileTheCameraIsSlow) {
+  // GIVEN the merge above seen from a camera that approaches at 1 m/s (mode 0), that
+  // turns in place at 0.4 rad/s (mode 1), or either with the guard always on (2, 3)
+  std::uint64_t rejected[4] = {0, 0, 0, 0};
+  for (int mode = 0; mode < 4; ++mode) {
+    PerceptionParams p = paper();
+    p.track_point_bearing = TrackPointBearing::kCluster;
+    p.max_count_change = 0.15;
+    p.count_guard_max_camera_speed = mode < 2 ? 0.5 : 0.0;
+    p.count_guard_max_camera_rate = mode < 2 ? 0.3 : 0.0;
+    p.s_c = 1000;
+    Perception per(p);
+    for (int k = 0; k < 40; ++k) {
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 90, 90, 0.5);
+      if (k >= 20) add_front_face(pts, 4.0, 0.5, 1.0, 0.15, 0.3, 0.05, 90, 90, 90, 0.5);
+      const double t = k * kFrame;
+      const bool turning = mode % 2 == 1;
+      const Pose cam = turning ? camera_pose({0, 0, 1}, 0.4 * t) : camera_pose({1.0 * t, 0, 1});
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      ASSERT_EQ(per.clusters().size(), 1u) << mode << " " << k;
+    }
+    rejected[mode] = per.tracker().counters().count_change_rejected;
+  }
+  // THEN above 0.5 m/s or 0.3 rad/s the size change voids nothing (it is expected from
+  // a moving camera); with the guard always on, the merge's pairs are voided as before
+  EXPECT_EQ(rejected[0], 0u);
+  EXPECT_EQ(rejected[1], 0u);
+  EXPECT_GT(rejected[2], 3u);
+  EXPECT_GT(rejected[3], 3u);
+}
+
 namespace {
 // A face moving at 2 m/s along +y from y = -1 for 0.9 s, then reversing instantly.
 double reversing_y(double t) { return t < 0.9 ? -1.0 + 2.0 * t : 0.8 - 2.0 * (t - 0.9); }
@@ -344,7 +376,9 @@ TEST(PerceptionEstimator, DynamicHoldTravelKeepsAStoppingMoverDynamicForATurn) {
     for (int k = 0; k <= 66; ++k) {
       const double t = k * kFrame;
       per.process(face_at(t, -0.5 + std::min(t, 1.0)), cam, intrinsics());
-      if (k == 30) ASSERT_TRUE(any_dynamic(per.obstacles())) << hold;
+      if (k == 30) {
+        ASSERT_TRUE(any_dynamic(per.obstacles())) << hold;
+      }
       if (k == 39) at_stop_plus_03 = any_dynamic(per.obstacles());
     }
     if (hold == 0) {

@@ -70,6 +70,8 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.track_point_depth_fraction, d.track_point_depth_fraction);
   EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);
   EXPECT_EQ(p.max_count_change, d.max_count_change);
+  EXPECT_EQ(p.count_guard_max_camera_speed, d.count_guard_max_camera_speed);
+  EXPECT_EQ(p.count_guard_max_camera_rate, d.count_guard_max_camera_rate);
   EXPECT_EQ(p.gate_last_observation, d.gate_last_observation);
   EXPECT_EQ(p.coast_clear_misses, d.coast_clear_misses);
   EXPECT_EQ(p.coast_clear_depth_margin, d.coast_clear_depth_margin);

@@ -34,7 +34,9 @@ void expect_within_limits(const MotionPrimitive& m, const PlannerParams& p) {
 // j_max, settle at exactly j_max, and at rest in acceleration at v_des at its end.
 void expect_settles_within_limits(const MotionPrimitive& m, const PlannerParams& p) {
   EXPECT_LE(m.jerk.norm(), p.j_max * (1 + 1e-6));
-  if (m.t_settle > 0) EXPECT_NEAR(m.settle_jerk.norm(), p.j_max, 1e-9);
+  if (m.t_settle > 0) {
+    EXPECT_NEAR(m.settle_jerk.norm(), p.j_max, 1e-9);
+  }
   const double T = m.duration();
   for (double t = 0; t <= T; t += T / 100) {
     const KinematicState s = sample(m, m.t0 + t);

@@ -55,6 +55,8 @@ Validation PerceptionParams::validate() const {
       require_positive("reid_time", reid_time),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
+      require_non_negative("count_guard_max_camera_speed", count_guard_max_camera_speed),
+      require_non_negative("count_guard_max_camera_rate", count_guard_max_camera_rate),
       require_range("coast_clear_misses", coast_clear_misses, 0, 1e6),
       require_non_negative("coast_clear_depth_margin", coast_clear_depth_margin),
       require_range("occlusion_completion", occlusion_completion, 0.0, 4.0),
@@ -115,6 +117,8 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   }
   r.get("track_point_depth_fraction", p.track_point_depth_fraction);
   r.get("max_count_change", p.max_count_change);
+  r.get("count_guard_max_camera_speed", p.count_guard_max_camera_speed);
+  r.get("count_guard_max_camera_rate", p.count_guard_max_camera_rate);
   r.get("gate_last_observation", p.gate_last_observation);
   r.get("coast_clear_misses", p.coast_clear_misses);
   r.get("coast_clear_depth_margin", p.coast_clear_depth_margin);

@@ -134,6 +134,14 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   double kf_ms = ms_since(t0);
   tracker_.associate(clusters_);
   timings_.matching_ms = ms_since(t0);
+  if (have_last_) {
+    const double dt = t - last_stamp_;
+    const Eigen::AngleAxisd turn(last_camera_q_.conjugate() * Eigen::Quaterniond(camera_pose.rotation()));
+    tracker_.set_camera_motion((camera_pose.translation() - last_camera_p_).norm() / dt,
+                               std::abs(turn.angle()) / dt);
+  } else {
+    tracker_.set_camera_motion(0.0, 0.0);
+  }
   tracker_.update(t, clusters_);
   // A coasting track is a ghost when the camera sees through where it should be:
   // in view, and the nearest return in its depth-image cell (or none) lies more
@@ -176,6 +184,8 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   }
   have_last_ = true;
   last_stamp_ = t;
+  last_camera_p_ = camera_pose.translation();
+  last_camera_q_ = Eigen::Quaterniond(camera_pose.rotation());
   timings_.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_start).count();
   return out_;
 }

@@ -131,6 +131,11 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // is a merge, split or occlusion, not a displacement: no velocity observation.
       const auto count_ok = [&](const TrackSample& s) {
         if (p_.max_count_change <= 0) return true;
+        if (p_.count_guard_max_camera_speed > 0 &&
+            camera_speed_ > p_.count_guard_max_camera_speed)
+          return true;
+        if (p_.count_guard_max_camera_rate > 0 && camera_rate_ > p_.count_guard_max_camera_rate)
+          return true;
         const double a = s.point_count, b = c.point_count;
         return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
       };

@@ -102,6 +102,13 @@ struct PerceptionParams {
   /// Displacement pairs whose cluster sizes differ by more than this fraction of
   /// the larger are no velocity observation (merge, split, occlusion); 0 = off.
   double max_count_change = 0.15;
+  /// The count guard applies only while the camera moves slower than this (m/s):
+  /// from a moving camera a cluster's size changes with range, view and FOV clipping,
+  /// so a size change no longer tells a merge from a motion. 0 = always.
+  double count_guard_max_camera_speed = 0.5;
+  /// ... and turns slower than this (rad/s): a turning camera clips clusters at the
+  /// FOV's edges. 0 = no rate condition.
+  double count_guard_max_camera_rate = 0.3;
   /// Matching gate d_m also around the track's last observed position, not only its
   /// Kalman prediction (keeps a track through a sudden reversal).
   bool gate_last_observation = true;

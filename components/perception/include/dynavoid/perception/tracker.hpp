@@ -71,6 +71,12 @@ class Tracker {
   /// Algorithm 1 line 6: deletes tracks unmatched for more than t_kf, then
   /// propagates every filter to t (eq. 2, 3).
   void predict(TimeS t);
+  /// Speed (m/s) and turn rate (rad/s) of the camera at this frame, for the count
+  /// guard's count_guard_max_camera_speed / _rate.
+  void set_camera_motion(double speed, double rate) {
+    camera_speed_ = speed;
+    camera_rate_ = rate;
+  }
   /// Algorithm 1 line 8: one-to-one matching. Pairs with ||pos(ob_2k) - pos(ob_1j)||
   /// < d_m (pos(ob_1j) = the track's predicted position) are sorted by cost, the
   /// feature distance d_fte (eq. 1) or, without use_feature_vector, the position
@@ -132,6 +138,7 @@ class Tracker {
   const TrackerCounters& counters() const { return counters_; }
 
  private:
+  double camera_speed_ = 0, camera_rate_ = 0;  // m/s, rad/s: set_camera_motion()
   struct Pair {
     double cost;
     int track;
