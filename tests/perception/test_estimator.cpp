@@ -146,6 +146,17 @@ TEST(PerceptionEstimator, ObservedPositionCompletionAndAabbHeight) {
   EXPECT_NEAR((c1.position - start).cross(ray).norm(), 0.0, 1e-6);
 }
 
+namespace {
+// A static face that, from frame 20 on, touches a second static face to its side (one
+// DBSCAN cluster, 50 % more points, centroid 0.15 m to the side).
+std::vector<PointRGB> merging_faces(int k) {
+  std::vector<PointRGB> pts;
+  add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 90, 90, 0.5);
+  if (k >= 20) add_front_face(pts, 4.0, 0.5, 1.0, 0.15, 0.3, 0.05, 90, 90, 90, 0.5);
+  return pts;
+}
+}  // namespace
+
 TEST(PerceptionEstimator, CountGuardIgnoresAMergeAsADisplacement) {
   bool dynamic[2] = {false, false};
   std::uint64_t rejected[2] = {0, 0};
@@ -159,9 +170,7 @@ TEST(PerceptionEstimator, CountGuardIgnoresAMergeAsADisplacement) {
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
     for (int k = 0; k < 40; ++k) {
-      std::vector<PointRGB> pts;
-      add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 90, 90, 0.5);
-      if (k >= 20) add_front_face(pts, 4.0, 0.5, 1.0, 0.15, 0.3, 0.05, 90, 90, 90, 0.5);
+      const std::vector<PointRGB> pts = merging_faces(k);
       dynamic[guard] |= any_dynamic(per.process(cloud_at(k * kFrame, pts), cam, intrinsics()));
       ASSERT_EQ(per.clusters().size(), 1u) << k;
     }
@@ -188,9 +197,7 @@ TEST(PerceptionEstimator, CountGuardHoldsOnlyWhileTheCameraIsSlow) {
     p.s_c = 1000;
     Perception per(p);
     for (int k = 0; k < 40; ++k) {
-      std::vector<PointRGB> pts;
-      add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 90, 90, 0.5);
-      if (k >= 20) add_front_face(pts, 4.0, 0.5, 1.0, 0.15, 0.3, 0.05, 90, 90, 90, 0.5);
+      const std::vector<PointRGB> pts = merging_faces(k);
       const double t = k * kFrame;
       const bool turning = mode % 2 == 1;
       const Pose cam = turning ? camera_pose({0, 0, 1}, 0.4 * t) : camera_pose({1.0 * t, 0, 1});

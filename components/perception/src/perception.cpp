@@ -134,10 +134,12 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   double kf_ms = ms_since(t0);
   tracker_.associate(clusters_);
   timings_.matching_ms = ms_since(t0);
-  if (have_last_) {
-    const double dt = t - last_stamp_;
-    const Eigen::AngleAxisd turn(last_camera_q_.conjugate() * Eigen::Quaterniond(camera_pose.rotation()));
-    tracker_.set_camera_motion((camera_pose.translation() - last_camera_p_).norm() / dt,
+  if (views_size_ > 0) {  // the newest kept view is the previous frame's
+    const StampedView& last = views_[(views_head_ + views_size_ - 1) % kViews];
+    const Pose& before = last.view.camera_to_world;
+    const double dt = t - last.t;
+    const Eigen::AngleAxisd turn(before.rotation().transpose() * camera_pose.rotation());
+    tracker_.set_camera_motion((camera_pose.translation() - before.translation()).norm() / dt,
                                std::abs(turn.angle()) / dt);
   } else {
     tracker_.set_camera_motion(0.0, 0.0);
@@ -184,8 +186,6 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   }
   have_last_ = true;
   last_stamp_ = t;
-  last_camera_p_ = camera_pose.translation();
-  last_camera_q_ = Eigen::Quaterniond(camera_pose.rotation());
   timings_.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_start).count();
   return out_;
 }

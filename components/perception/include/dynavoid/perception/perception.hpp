@@ -102,8 +102,6 @@ class Perception {
   int views_head_ = 0, views_size_ = 0;
   bool have_last_ = false;
   TimeS last_stamp_ = 0;
-  Eigen::Vector3d last_camera_p_ = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond last_camera_q_ = Eigen::Quaterniond::Identity();
   ObstacleSet out_;
   PerceptionTimings timings_;
   PerceptionCounters counters_;
