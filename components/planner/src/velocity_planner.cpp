@@ -74,9 +74,8 @@ int VelocityPlanner::first_violated(const Eigen::Vector3d& v, int limit) const {
   return limit;
 }
 
-bool VelocityPlanner::reachable(const Eigen::Vector3d& v) const {
-  if (!(v.norm() <= params_.v_max * (1 + 1e-9))) return false;  // reachable set (Fig. 7)
-  return in_band(v);
+bool VelocityPlanner::within_speed(const Eigen::Vector3d& v) const {
+  return v.norm() <= params_.v_max * (1 + 1e-9);  // reachable set (Fig. 7)
 }
 
 bool VelocityPlanner::in_band(const Eigen::Vector3d& v) const {
@@ -103,7 +102,7 @@ bool VelocityPlanner::in_band(const Eigen::Vector3d& v) const {
 void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source) {
   // The reachable set's speed bound here; its altitude band (a transition per
   // candidate, the costly part) only for the candidates the selection reaches.
-  if (!(v.norm() <= params_.v_max * (1 + 1e-9))) return;
+  if (!within_speed(v)) return;
   const int n = static_cast<int>(order_.size());
   const double w = params_.current_velocity_weight;
   const double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
@@ -178,7 +177,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
   });
   const Candidate* best = nullptr;
   for (int c : order_cands_) {
-    if (!reachable(cands_[c].v)) continue;
+    if (!in_band(cands_[c].v)) continue;
     best = &cands_[c];
     break;
   }

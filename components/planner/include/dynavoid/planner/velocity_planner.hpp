@@ -117,7 +117,7 @@ class VelocityPlanner {
                       double t_shift);
   int first_violated(const Eigen::Vector3d& v, int limit) const;
   bool violates(int rank, const Eigen::Vector3d& v) const;
-  bool reachable(const Eigen::Vector3d& v) const;
+  bool within_speed(const Eigen::Vector3d& v) const;  // |v| <= v_max
   bool in_band(const Eigen::Vector3d& v) const;  // altitude band along the transition
   void add_candidate(const Eigen::Vector3d& v, int source);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
