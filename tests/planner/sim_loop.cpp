@@ -13,6 +13,7 @@
 // C is sim, bridge, planner or scenario (as dynavoid-run --set). Prints one summary line
 // (key=value) and, with --trace, one line per collision with the planner's view.
 // Exit 0: the mission completed without collision; 1: otherwise; 2: bad input.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -34,6 +35,7 @@
 #include "dynavoid/sim/params.hpp"
 #include "dynavoid/sim/scenario.hpp"
 #include "dynavoid/sim/simulator.hpp"
+#include "dynavoid/sim/world.hpp"
 
 using namespace dynavoid;
 
@@ -222,6 +224,7 @@ int main(int argc, char** argv) {
   planner::PlanResult last_plan;
   double track_sum = 0, track_v_sum = 0, track_max = 0;
   long track_n = 0;
+  std::map<std::uint32_t, std::array<double, 3>> first_sight;  // id -> range, bearing (deg), own speed
   std::map<std::uint32_t, TimeS> known_since;  // id -> start of its continuous presence in the oracle set
   std::FILE* log = opt.log.empty() ? nullptr : std::fopen(opt.log.c_str(), "w");
   if (log)
@@ -279,6 +282,13 @@ int main(int argc, char** argv) {
         for (const auto& o : simulator.oracle().obstacles) {
           const auto it = known_since.find(o.id);
           still[o.id] = it == known_since.end() ? now : it->second;
+          if (it == known_since.end()) {  // first sight: range, bearing off the heading, own speed
+            const VehicleState tv = simulator.true_state();
+            const Eigen::Vector3d d = o.position - tv.p;
+            const double yaw = simulator.vehicle().yaw;
+            const double bearing = std::remainder(std::atan2(d.y(), d.x()) - yaw, 2 * M_PI);
+            first_sight[o.id] = {d.head<2>().norm(), bearing * 180 / M_PI, tv.v.norm()};
+          }
         }
         known_since.swap(still);
       }
@@ -332,6 +342,19 @@ int main(int argc, char** argv) {
         }
       const auto ks = known_since.find(c.obstacle_id);
       const double known_for = ks == known_since.end() ? -1.0 : now - ks->second;
+      // The crosser's path ends, for telling turnarounds beside the path from crossings.
+      const auto specs = sim::expand_obstacles(scenario);
+      Eigen::Vector2d A = Eigen::Vector2d::Constant(NAN), B = A;
+      if (c.obstacle_id >= 1 && c.obstacle_id <= specs.size()) {
+        const auto& sp = specs[c.obstacle_id - 1];
+        A = {sp.center[0], sp.center[1]};
+        B = {sp.motion.to[0], sp.motion.to[1]};
+      }
+      std::printf("collision ends=(%.2f,%.2f)-(%.2f,%.2f) ", A.x(), A.y(), B.x(), B.y());
+      if (ks != known_since.end() && first_sight.count(c.obstacle_id)) {
+        const auto& f = first_sight[c.obstacle_id];
+        std::printf("first_sight=(range %.2f bearing %.0f speed %.2f) ", f[0], f[1], f[2]);
+      }
       std::printf("collision t=%.2f id=%u known_for=%.2f rel=(%.2f,%.2f,%.2f) v_obs=(%.2f,%.2f) yaw=%.0f "
                   "p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "
                   "considered=%d dropped=%d prepared=%zu\n", c.t, c.obstacle_id, known_for, rel.x(),

@@ -7,6 +7,7 @@
 // grown by r_uav (which contains the ellipsoid's r_uav-neighbourhood).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -137,7 +138,11 @@ FlightStats fly(const std::vector<Crosser>& crossers, const PlannerParams& param
     st.p = next.p;
     st.v = next.v;
     st.a = next.a;
-    if (st.v.head<2>().norm() > 0.3) yaw = std::atan2(st.v.y(), st.v.x());  // camera along v
+    // The camera turns toward the commanded yaw at the bridge's rate limit (1 rad/s).
+    if (std::isfinite(r.primitive.yaw)) {
+      const double err = std::remainder(r.primitive.yaw - yaw, 2 * M_PI);
+      yaw = std::remainder(yaw + std::clamp(err, -1.0 * dt, 1.0 * dt), 2 * M_PI);
+    }
     fs.a_sum += st.a.norm();
     fs.v_sum += st.v.norm();
     ++fs.samples;
@@ -178,6 +183,7 @@ PlannerParams loop_params() {
   if (const char* e = std::getenv("PL_ZMIN")) p.z_min = std::atof(e);
   if (const char* e = std::getenv("PL_SETTLE_SEGMENT")) p.solver.settle_segment = std::atoi(e) != 0;
   if (const char* e = std::getenv("PL_BLIND")) p.blind_speed = std::atof(e);
+  if (const char* e = std::getenv("PL_YAW_SCAN")) p.yaw_scan_deg = std::atof(e);
   return p;
 }
 double loop_memory() {
@@ -226,12 +232,13 @@ TEST(PlannerClosedLoop, RandomCrossersNoCollision) {
               "fallbacks %d, no_safe %d\n",
               total_collisions, unseen, legs, 2 * n_seeds, a_sum / samples, v_sum / samples, samples,
               fallbacks, no_safe);
-  // THEN the vehicle never touches a crosser the camera saw. A side-on crosser faster
-  // than about 0.92 times the vehicle's speed keeps a constant bearing outside the
-  // 42.6 deg half-FOV until contact: those collisions (one world of 12 with the settle
-  // segment: it flies on schedule for these timed crossers) are perception's, counted
-  // and printed, not the planner's.
-  EXPECT_EQ(total_collisions - unseen, 0);
+  // THEN the vehicle touches no crosser. A side-on crosser faster than about 0.92 times
+  // the vehicle's speed keeps a constant bearing outside the 42.6 deg half-FOV until
+  // contact; the yaw scan (planner.yaw_scan_deg) is what brings those into view. With
+  // PL_YAW_SCAN=0 these worlds have 17 collision substeps, every one with a crosser
+  // never seen.
+  EXPECT_EQ(total_collisions, 0);
+  EXPECT_EQ(unseen, 0);
   EXPECT_EQ(worlds_failed, 0);
   EXPECT_EQ(legs, static_cast<int>(2 * n_seeds));
 }

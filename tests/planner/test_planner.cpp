@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "dynavoid/planner/planner.hpp"
 
@@ -107,6 +109,34 @@ TEST(PlannerStep, GoalReachedHovers) {
   const KinematicState end = sample(r.primitive, r.primitive.t0 + r.primitive.duration());
   EXPECT_NEAR(end.v.norm(), 0, 1e-9);
   EXPECT_NEAR(end.a.norm(), 0, 1e-9);
+}
+
+TEST(PlannerStep, YawScanSweepsAboutTheMotion) {
+  // GIVEN free space, flying +x at 3 m/s, a 20 deg scan of period 1.2 s
+  PlannerParams p = fixed_params();
+  p.yaw_scan_deg = 20;
+  p.yaw_scan_period_s = 1.2;
+  ObstacleSet obs;
+  const Vector3d goal(20, 0, 1.2);
+  // THEN the heading is v_des's direction plus a triangle wave: 0 at the period's start,
+  // +20 deg at a quarter, 0 at half, -20 deg at three quarters, +10 deg at an eighth.
+  const double t0 = 12.0;  // a whole number of periods
+  for (const auto& [frac, deg] : std::vector<std::pair<double, double>>{
+           {0.0, 0.0}, {0.125, 10.0}, {0.25, 20.0}, {0.5, 0.0}, {0.75, -20.0}, {0.875, -10.0}}) {
+    Planner planner(p);
+    const double t = t0 + frac * 1.2;
+    obs.stamp = t;
+    const auto r = planner.step(state_at(Vector3d(2, 0, 1.2), Vector3d(3, 0, 0), t), obs, goal, t);
+    ASSERT_EQ(r.status, PlanStatus::kFree);
+    const double base = std::atan2(r.v_des.y(), r.v_des.x());
+    EXPECT_NEAR(std::remainder(r.primitive.yaw - base, 2 * M_PI), deg * M_PI / 180, 1e-9) << frac;
+  }
+  // AND with the scan off the heading is v_des's direction.
+  p.yaw_scan_deg = 0;
+  Planner off(p);
+  obs.stamp = t0 + 0.3;
+  const auto r = off.step(state_at(Vector3d(2, 0, 1.2), Vector3d(3, 0, 0), t0 + 0.3), obs, goal, t0 + 0.3);
+  EXPECT_NEAR(r.primitive.yaw, std::atan2(r.v_des.y(), r.v_des.x()), 1e-12);
 }
 
 TEST(PlannerStep, StaticModeDiffersFromDynamicOnACrosser) {

@@ -1,5 +1,8 @@
 // Ray/shape intersections, distances and bounding boxes against hand-computed cases.
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +88,31 @@ TEST(SimGeometry, SignedDistances) {
   EXPECT_NEAR(signed_distance(e, {0, 0, 5}), 2.0, 1e-12);  // exact along an axis
   EXPECT_NEAR(signed_distance(e, {4, 0, 0}), 3.0, 1e-12);
   EXPECT_LT(signed_distance(e, {0, 1, 0}), 0.0);
+  // Off the axes the outside distance is exact too: against a dense search over the
+  // surface, for the crossers' 0.5 x 0.5 x 1.8 m ellipsoid near its pointed end (where
+  // a first-order estimate is furthest off) and for a rotated, offset one.
+  const auto brute = [](const Part& p, const Vector3d& q) {
+    double best = 1e9;
+    const int n = 1500;
+    for (int i = 0; i <= n; ++i) {
+      const double th = M_PI * i / n;
+      for (int j = 0; j < 2 * n; ++j) {
+        const double ph = M_PI * j / n;
+        const Vector3d s(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+        best = std::min(best, (p.c + p.R * s.cwiseProduct(p.half) - q).norm());
+      }
+    }
+    return best;
+  };
+  const Part h = Part::ellipsoid({0, 0, 0.9}, {0.25, 0.25, 0.9});
+  const Part r = Part::ellipsoid({1, -2, 0.5}, {0.3, 0.8, 0.5}, yaw(30));
+  for (const auto& [part, q] : std::vector<std::pair<Part, Vector3d>>{
+           {h, {0.3, 0.0, 1.65}}, {h, {0.35, 0.2, 1.9}}, {h, {0.4, -0.1, 0.2}},
+           {r, {1.8, -1.0, 0.9}}, {r, {0.0, -3.5, 0.0}}}) {
+    const double d = signed_distance(part, q);
+    EXPECT_NEAR(d, brute(part, q), 2e-5) << q.transpose();
+    EXPECT_GT(d, 0.0);
+  }
   EXPECT_NEAR(signed_distance(Part::sphere({1, 1, 1}, 0.5), {1, 1, 3}), 1.5, 1e-12);
 }
 

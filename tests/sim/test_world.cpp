@@ -154,12 +154,13 @@ TEST(SimWorld, CrossersCrossTheMissionPathInsideTheRegion) {
     ASSERT_EQ(c.motion.type, MotionKind::kReciprocate);
     EXPECT_GE(c.motion.speed, 1.0);
     EXPECT_LE(c.motion.speed, 3.0);
-    for (const auto& p : {c.center, c.motion.to}) {
-      EXPECT_GE(p[0], 2 - 1e-9);
-      EXPECT_LE(p[0], 18 + 1e-9);
-      EXPECT_GE(p[1], -6 - 1e-9);
-      EXPECT_LE(p[1], 6 + 1e-9);
-    }
+    // Each runs across the whole region and turns round at its side edges (|y| = 6),
+    // never beside the path; where it crosses y = 0 lies inside the region's x extent.
+    for (const auto& p : {c.center, c.motion.to}) EXPECT_NEAR(std::abs(p[1]), 6.0, 1e-9);
+    const double f = c.center[1] / (c.center[1] - c.motion.to[1]);
+    const double x_cross = c.center[0] + f * (c.motion.to[0] - c.center[0]);
+    EXPECT_GE(x_cross, 2 - 1e-9);
+    EXPECT_LE(x_cross, 18 + 1e-9);
     // Across the path (the path runs along x): within 25 deg of the y axis, and
     // the two ends lie on opposite sides of y = 0.
     const Vector3d d(c.motion.to[0] - c.center[0], c.motion.to[1] - c.center[1], 0);

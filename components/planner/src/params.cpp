@@ -36,6 +36,8 @@ Validation PlannerParams::validate() const {
           require_positive("yaw_min_speed", yaw_min_speed),
           require_non_negative("view_half_angle_deg", view_half_angle_deg),
           require_non_negative("blind_speed", blind_speed),
+          require_non_negative("yaw_scan_deg", yaw_scan_deg),
+          require_positive("yaw_scan_period_s", yaw_scan_period_s),
       }))
     return v;
   if (eta1 == 0 && eta2 == 0) return Invalid{"eta1", "eta1 and eta2 cannot both be 0"};
@@ -101,6 +103,8 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("yaw_min_speed", p.yaw_min_speed);
   r.get("view_half_angle_deg", p.view_half_angle_deg);
   r.get("blind_speed", p.blind_speed);
+  r.get("yaw_scan_deg", p.yaw_scan_deg);
+  r.get("yaw_scan_period_s", p.yaw_scan_period_s);
 
   runtime::ParamReader s = r.child("solver");
   s.get("max_evaluations", p.solver.max_evaluations);

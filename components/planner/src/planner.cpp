@@ -71,6 +71,14 @@ double Planner::yaw_for(const Eigen::Vector3d& v_des, const VehicleState& state)
   return std::atan2(fwd.y(), fwd.x());  // hold the current heading
 }
 
+double Planner::yaw_scan_offset(TimeS t) const {
+  if (params_.yaw_scan_deg <= 0) return 0.0;
+  const double phase = t / params_.yaw_scan_period_s - std::floor(t / params_.yaw_scan_period_s);  // 0-1
+  // 0 -> +A -> 0 -> -A -> 0 over one period.
+  const double tri = phase < 0.25 ? 4 * phase : phase < 0.75 ? 2 - 4 * phase : 4 * phase - 4;
+  return tri * params_.yaw_scan_deg * M_PI / 180.0;
+}
+
 PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obstacles,
                               const Eigen::Vector3d& goal, TimeS now, double t_pl,
                               const MotionPrimitive* reference) {
@@ -226,6 +234,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   const PrimitiveSolution sol = solver_.solve(start, vp.v_des, wp.waypoint);
   r.primitive = sol.primitive;
   r.primitive.yaw = yaw_for(vp.v_des, state);
+  if (vp.v_des.head<2>().norm() >= params_.yaw_min_speed)
+    r.primitive.yaw = std::remainder(r.primitive.yaw + yaw_scan_offset(now), 2 * M_PI);
   if (blind && vp.v_des.head<2>().norm() < params_.yaw_min_speed &&
       vp.v_des_prime.head<2>().norm() > 1e-6)  // keep turning toward the motion
     r.primitive.yaw = std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x());

@@ -214,7 +214,22 @@ double signed_distance(const Part& part, const Vector3d& p) {
       const double k0 = l.cwiseQuotient(part.half).norm();
       const double k1 = l.cwiseQuotient(part.half.cwiseProduct(part.half)).norm();
       if (k1 <= 0) return -part.half.minCoeff();
-      return k0 * (k0 - 1.0) / k1;
+      if (k0 <= 1.0) return k0 * (k0 - 1.0) / k1;  // inside: only the sign is used (contact)
+      // Outside: the exact distance (the first-order value underestimates it away from
+      // the surface, which made clearances negative with the bounding box a radius away).
+      // The closest point is x_i = e_i^2 y_i / (t + e_i^2) with t >= 0 the root of
+      // F(t) = sum (e_i y_i / (t + e_i^2))^2 - 1, decreasing, F(0) = k0^2 - 1 > 0 and
+      // F(max(e) |y|) <= 0: bisection (Eberly, "Distance from a point to an ellipsoid").
+      const Vector3d y = l.cwiseAbs(), e = part.half, e2 = e.cwiseProduct(e);
+      double lo = 0.0, hi = e.maxCoeff() * y.norm();
+      for (int it = 0; it < 80 && hi - lo > 1e-12 * (1.0 + hi); ++it) {
+        const double t = 0.5 * (lo + hi);
+        const double F = (e.cwiseProduct(y).array() / (t + e2.array())).square().sum() - 1.0;
+        (F > 0 ? lo : hi) = t;
+      }
+      const double t = 0.5 * (lo + hi);
+      const Vector3d x = (e2.array() * y.array() / (t + e2.array())).matrix();
+      return (y - x).norm();
     }
     case PartKind::kBox: {
       const Vector3d q = (part.R.transpose() * (p - part.c)).cwiseAbs() - part.half;

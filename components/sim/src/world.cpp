@@ -70,10 +70,16 @@ std::vector<ObstacleSpec> expand_obstacles(const Scenario& s) {
       Eigen::Vector2d u(std::cos(dev) * across.x() - std::sin(dev) * across.y(),
                         std::sin(dev) * across.x() + std::cos(dev) * across.y());
       if (rng.uniform() < 0.5) u = -u;
-      // Clip the line P + s u to the region (slabs).
+      // Clip the line P + s u to the region's across extent only (the slab of the axis
+      // nearest the across direction): every crosser runs from one side of the region
+      // to the other and turns round at its edges, never beside the path. Clipping by
+      // the along-path slab as well put the turnaround of a slanted line near the
+      // region's ends within a metre of the path, an obstacle that reverses beside
+      // the vehicle instead of crossing its way, which the paper's test does not have.
+      const int k_across = std::abs(across.x()) >= std::abs(across.y()) ? 0 : 1;
       double s0 = -1e9, s1 = 1e9;
       for (int k = 0; k < 2; ++k) {
-        if (std::abs(u[k]) < 1e-12) continue;
+        if (k != k_across || std::abs(u[k]) < 1e-12) continue;
         double a = (lo[k] - P[k]) / u[k], b = (hi[k] - P[k]) / u[k];
         if (a > b) std::swap(a, b);
         s0 = std::max(s0, a);

@@ -83,6 +83,12 @@ struct PlannerParams {
   /// vehicle is going, so |v'_des| <= blind_speed until the yaw has turned. 0 disables.
   double view_half_angle_deg = 42.6;   ///< deg, half the camera's horizontal FOV
   double blind_speed = 0.5;            ///< m/s, |v'_des| cap outside the view; 0: off
+  /// Yaw scan (extension): while moving, the heading sweeps a triangle wave of this
+  /// amplitude about the direction of v_des, so the camera also looks to the sides,
+  /// where a crosser on a collision course faster than ~0.9 |v| stays at a constant
+  /// bearing outside the FOV until contact. 0 disables (camera along v_des).
+  double yaw_scan_deg = 20.0;
+  double yaw_scan_period_s = 1.2;      ///< s, one full sweep (left, right and back)
   SolverParams solver;
   FrontEndParams frontend;
 

@@ -93,6 +93,8 @@ class Planner {
                        const Eigen::Vector3d& goal, TimeS now, double t_pl,
                        const MotionPrimitive* reference);
   double yaw_for(const Eigen::Vector3d& v_des, const VehicleState& state) const;
+  /// The yaw scan's offset at time t (rad): a triangle wave of amplitude yaw_scan_deg.
+  double yaw_scan_offset(TimeS t) const;
 
   PlannerParams params_;
   PlannerMode mode_;
