@@ -15,7 +15,7 @@ a_max: 6.0                    # braking deceleration, m/s^2 (paper Table 2 a_max
 yaw_mode: velocity            # fixed | velocity
 yaw_fixed: start              # fixed mode yaw, rad ENU (0 = east), or "start" = yaw at the first odometry
 yaw_velocity_threshold: 0.5   # velocity mode: face the motion above this horizontal speed, m/s
-max_yaw_rate: 1.5             # yaw setpoint rate limit, rad/s (the paper's omega_max 1.5): the camera turns to a new leg in ~2 s
+max_yaw_rate: 1.2             # yaw setpoint rate limit, rad/s: under egomotion's angular-rate gate (omega_max 1.5, Table 2) with room for the controller's overshoot; at 1.5 the yaw scan had 56 % of the clouds gated
 use_local_position_accel: true  # VehicleState.a from VehicleLocalPosition ax/ay/az
 accel_max_age_s: 0.1          # ... when that sample is within this of the odometry sample, s
 time_sync: none               # none (sim clock / uXRCE-DDS time sync) | estimate (offset from arrivals)

@@ -3,7 +3,7 @@
 mode: dynamic               # "dynamic" (paper) | "static": every obstacle static (baseline)
 v_max: 3.0                  # m/s, speed limit and |v'_des| (paper's crossing test averages 2.24)
 a_max: 6.0                  # m/s^2, acceleration limit of eq. 20 (Table 2)
-j_max: 20.0                 # m/s^3, jerk limit of eq. 16/20 (quadrotor-class; a_max reached in 0.3 s)
+j_max: 14.0                 # m/s^3, jerk limit of eq. 16/20 (a_max in 0.43 s): the tilt rate ~j/g stays under egomotion's 1.5 rad/s gate (omega_max, Table 2); crossing-20 with the yaw at <= 1.2 rad/s: 3 % of the states over the gate, 13 % with 20
 eta1: 10.0                  # eq. 20 weight of t_v (Table 2)
 eta2: 6.0                   # eq. 20 weight of d_trj (Table 2)
 K: 3.0                      # eq. 20 horizon factor of p_end (Table 2)

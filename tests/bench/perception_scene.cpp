@@ -6,6 +6,11 @@
 //
 //   bench_perception_scene SCENARIO.yaml [--set COMPONENT.key=value ...]
 //                          [--config-dir DIR] [--matches FILE.csv] [--trace FILE.csv]
+//                          [--velocity VX,VY,VZ [--yaw-scan DEG,PERIOD]]
+//
+// --velocity flies the vehicle at that constant velocity (E, m/s) instead of
+// hovering: perception on a moving camera; its heading is held, or sweeps as the
+// planner's yaw scan with --yaw-scan (amplitude deg, period s).
 //
 // COMPONENT is perception, camera, egomotion or evaluator (as dynavoid-run --set).
 // Prints one line of figures (MOTA, MOTP, velocity error, f_n, f_p, f_m, counts).
@@ -16,6 +21,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,7 +44,7 @@ runtime::ParamReader reader(const std::string& file, const std::vector<std::stri
 int usage() {
   std::fprintf(stderr,
                "usage: bench_perception_scene SCENARIO.yaml [--set COMPONENT.key=value ...] "
-               "[--config-dir DIR] [--matches FILE.csv] [--trace FILE.csv]\n");
+               "[--config-dir DIR] [--matches FILE.csv] [--trace FILE.csv] [--velocity VX,VY,VZ [--yaw-scan DEG,PERIOD]]\n");
   return 2;
 }
 
@@ -49,6 +55,8 @@ int main(int argc, char** argv) {
   std::string scenario_path = argv[1];
   std::string config_dir = std::string(DYNAVOID_SOURCE_DIR) + "/config";
   std::string matches_path, trace_path;
+  std::optional<Eigen::Vector3d> velocity;
+  double yaw_scan[2] = {0.0, 1.2};
   std::vector<std::string> set_perception, set_camera, set_ego, set_eval;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -60,6 +68,12 @@ int main(int argc, char** argv) {
       matches_path = v;
     } else if (a == "--trace") {
       trace_path = v;
+    } else if (a == "--velocity") {  // fly at this constant velocity (E, m/s) instead of hovering
+      Eigen::Vector3d vel;
+      if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &vel.x(), &vel.y(), &vel.z()) != 3) return usage();
+      velocity = vel;
+    } else if (a == "--yaw-scan") {  // with --velocity: heading sweep AMPLITUDE_DEG,PERIOD_S
+      if (std::sscanf(v.c_str(), "%lf,%lf", &yaw_scan[0], &yaw_scan[1]) != 2) return usage();
     } else if (a == "--set") {
       const auto dot = v.find('.');
       if (dot == std::string::npos) return usage();
@@ -109,7 +123,11 @@ int main(int argc, char** argv) {
       r.finish();
     }
 
-    testing::SimChain chain(scenario, sp, cp, ep, testing::SimChainOptions{});
+    testing::SimChainOptions chain_opt;
+    chain_opt.velocity_e = velocity;
+    chain_opt.yaw_scan_deg = yaw_scan[0];
+    chain_opt.yaw_scan_period_s = yaw_scan[1];
+    testing::SimChain chain(scenario, sp, cp, ep, chain_opt);
     perception::Perception perc(pp);
     evaluator::ClearMot mot(evp);
     std::ofstream mcsv;

@@ -28,6 +28,10 @@ struct SimChainOptions {
   /// Velocity setpoint (E, m/s) flown in offboard from offboard_after_s on; nullopt = hover.
   std::optional<Eigen::Vector3d> velocity_e;
   double offboard_after_s = 1.2;
+  /// Heading sweep while flying velocity_e: a triangle wave of this amplitude (deg)
+  /// and period (s) about the start heading, as the planner's yaw scan; 0: held.
+  double yaw_scan_deg = 0.0;
+  double yaw_scan_period_s = 1.2;
 };
 
 /// One processed frame: the camera cloud, the egomotion output and the sim's ground
@@ -110,7 +114,12 @@ class SimChain {
     sp.timestamp = us;
     const Eigen::Vector3d& v = *o_.velocity_e;
     sp.velocity = {static_cast<float>(v.y()), static_cast<float>(v.x()), static_cast<float>(-v.z())};
-    sp.yaw = static_cast<float>(M_PI / 2 - sim_.scenario().vehicle_yaw_deg * M_PI / 180.0);
+    double yaw_deg = sim_.scenario().vehicle_yaw_deg;
+    if (o_.yaw_scan_deg > 0) {
+      const double ph = t / o_.yaw_scan_period_s - std::floor(t / o_.yaw_scan_period_s);
+      yaw_deg += o_.yaw_scan_deg * (ph < 0.25 ? 4 * ph : ph < 0.75 ? 2 - 4 * ph : 4 * ph - 4);
+    }
+    sp.yaw = static_cast<float>(M_PI / 2 - yaw_deg * M_PI / 180.0);
     sim_.on_trajectory_setpoint(sp);
     if (!offboard_sent_ && t >= o_.offboard_after_s) {
       sim::px4::VehicleCommand c;

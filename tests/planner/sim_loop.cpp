@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
   planner::PlanResult last_plan;
   double track_sum = 0, track_v_sum = 0, track_max = 0;
   long track_n = 0;
+  long rate_n = 0, rate_over = 0;  // odometry samples in flight / with a body rate > 1.5 rad/s
   std::map<std::uint32_t, std::array<double, 3>> first_sight;  // id -> range, bearing (deg), own speed
   std::map<std::uint32_t, TimeS> known_since;  // id -> start of its continuous presence in the oracle set
   std::FILE* log = opt.log.empty() ? nullptr : std::fopen(opt.log.c_str(), "w");
@@ -263,6 +264,16 @@ int main(int argc, char** argv) {
       new_status = s;
     }
     if (out.odometry) {
+      // Share of the flight's states egomotion's angular-rate gate (omega_max, Table 2)
+      // would reject: any body rate component above 1.5 rad/s drops the cloud.
+      if (have_traj) {
+        ++rate_n;
+        for (float w : out.odometry->angular_velocity)
+          if (std::abs(w) > 1.5f) {
+            ++rate_over;
+            break;
+          }
+      }
       bridge::Px4LocalAcceleration acc;
       const bridge::Px4LocalAcceleration* accp = nullptr;
       if (last_lp && bridge_params.use_local_position_accel) {
@@ -370,12 +381,12 @@ int main(int argc, char** argv) {
   const bool completed = judged >= n_wp;
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
-              "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f\n",
+              "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(unsafe), static_cast<unsigned long long>(no_safe),
               static_cast<unsigned long long>(fallbacks), track_sum / std::max(1L, track_n), track_max,
-              track_v_sum / std::max(1L, track_n));
+              track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n));
   return completed && simulator.collisions().empty() ? 0 : 1;
 }

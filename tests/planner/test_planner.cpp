@@ -68,8 +68,10 @@ TEST(PlannerStep, ObstaclePredictionUsesAllLatencyTerms) {
 }
 
 TEST(PlannerStep, StaleObstaclesBrakeToHover) {
-  // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s
-  Planner planner(fixed_params());
+  // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s, j_max 20
+  PlannerParams p = fixed_params();
+  p.j_max = 20;
+  Planner planner(p);
   ObstacleSet obs;
   obs.stamp = 8.0;
   const auto r = planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0), obs,

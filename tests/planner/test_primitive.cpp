@@ -14,8 +14,10 @@ using Eigen::Vector3d;
 namespace {
 // The paper's eq. 20 without this project's extensions (settle segment, settle bound,
 // speed bound).
+// The hand computations of this file use j_max = 20 m/s^3 (the default is 14).
 PlannerParams paper_params() {
   PlannerParams p;
+  p.j_max = 20;
   p.solver.settle_segment = false;
   p.solver.settle_dv = 0;
   p.solver.speed_margin = 1.0;
@@ -119,6 +121,7 @@ TEST(PlannerPrimitive, FallbackWhenConstraintsCannotHold) {
   // AND with the settle segment the same start has a feasible primitive: a_{n+1} is
   // -a_max after a jerk phase at j_max ((9 + 6) / 20 = 0.75 s), then hold and settle
   PlannerParams settle;
+  settle.j_max = 20;
   PrimitiveSolver two(settle);
   const auto s2 = two.solve(s, Vector3d(0, 0, 0), Vector3d(10, 0, 0));
   EXPECT_FALSE(s2.fallback);
@@ -131,9 +134,11 @@ TEST(PlannerPrimitive, OpposingAccelerationIsReversedQuickly) {
   // GIVEN a vehicle accelerating forward at 2 m/s^2 at 3.11 m/s that must slow and turn
   // to (2.12, 0.9, 0.05) (a crosser appeared): dv = (-0.99, 0.9, 0.05), |dv| = 1.34
   PlannerParams fixed;
+  fixed.j_max = 20;
   fixed.solver.settle_segment = false;
   fixed.solver.settle_adaptive = false;  // |a_{n+1}| <= sqrt(2 * 20 * 0.2) = 2.83
   PlannerParams adaptive;  // 2.83 + the opposing part of a_n, 2 * 0.99 / 1.34 = 1.48: 4.31
+  adaptive.j_max = 20;
   adaptive.solver.settle_segment = false;
   adaptive.solver.settle_adaptive = true;
   EXPECT_NEAR(adaptive.a_end_bound(Vector3d(-0.99, 0.9, 0.05), Vector3d(2, 0, 0)),
@@ -189,20 +194,22 @@ TEST(PlannerPrimitive, SettlePrimitiveByHand) {
 
 TEST(PlannerPrimitive, SettleSegmentFromRestIsTheTimeOptimalSCurve) {
   // GIVEN rest, v_des = (3,0,0), waypoint on the x axis (d_trj = 0: the cost is eta1 T)
-  // THEN the optimum is the jerk / hold / settle profile: jerk up to a_max in
-  // 6 / 20 = 0.3 s, hold 3 / 6 - 0.15 - 0.15 = 0.2 s, settle 0.3 s: T = 0.8 s (the paper's
-  // single segment: t_v = 1.0 s, then the end acceleration of 6 m/s^2 is dropped)
+  // THEN the optimum is the jerk / hold / settle profile. With the default j_max 14:
+  // jerk up to a_max in 6 / 14 = 3/7 s (1.5 * 3/7 = 9/7 m/s each ramp), hold
+  // (3 - 18/7) / 6 = 1/14 s, settle 3/7 s: T = 13/14 s (the paper's single segment:
+  // t_v = 1.0 s, then the end acceleration of 6 m/s^2 is dropped)
   PlannerParams params;
   ASSERT_TRUE(params.solver.settle_segment);
+  ASSERT_EQ(params.j_max, 14.0);
   PrimitiveSolver solver(params);
   PrimitiveStart s;
   s.p = Vector3d(0, 0, 1.2);
   const auto sol = solver.solve(s, Vector3d(3, 0, 0), Vector3d(20, 0, 1.2));
   EXPECT_TRUE(sol.feasible);
-  EXPECT_NEAR(sol.primitive.t_v, 0.3, 2e-3);
-  EXPECT_NEAR(sol.primitive.t_hold, 0.2, 3e-3);
-  EXPECT_NEAR(sol.primitive.t_settle, 0.3, 1e-3);
-  EXPECT_NEAR(sol.primitive.duration(), 0.8, 3e-3);
+  EXPECT_NEAR(sol.primitive.t_v, 3.0 / 7, 2e-3);
+  EXPECT_NEAR(sol.primitive.t_hold, 1.0 / 14, 3e-3);
+  EXPECT_NEAR(sol.primitive.t_settle, 3.0 / 7, 1e-3);
+  EXPECT_NEAR(sol.primitive.duration(), 13.0 / 14, 3e-3);
   EXPECT_NEAR(sol.d_trj, 0.0, 1e-9);
   expect_settles_within_limits(sol.primitive, params);
 }
@@ -218,10 +225,11 @@ TEST(PlannerPrimitive, SettleSegmentReversesAnOpposingFullAcceleration) {
   PlannerParams single = paper_params();
   PrimitiveSolver one(single);
   EXPECT_TRUE(one.solve(st, v_des, w_p).fallback);
-  // THEN with the settle segment: the jerk phase turns -6 into +6 at j_max in 0.6 s,
-  // r = 3 + 6 * 0.6 / 2 = 4.8, hold 4.8 / 6 - 0.3 - 0.15 = 0.35 s, settle 0.3 s: T = 1.25 s
-  // (for a longer t_v, T = t_v + 0.65 grows)
+  // THEN with the settle segment and j_max 20: the jerk phase turns -6 into +6 at j_max
+  // in 0.6 s, r = 3 + 6 * 0.6 / 2 = 4.8, hold 4.8 / 6 - 0.3 - 0.15 = 0.35 s, settle
+  // 0.3 s: T = 1.25 s (for a longer t_v, T = t_v + 0.65 grows)
   PlannerParams params;
+  params.j_max = 20;
   PrimitiveSolver two(params);
   const auto sol = two.solve(st, v_des, w_p);
   EXPECT_FALSE(sol.fallback);

@@ -231,6 +231,7 @@ TEST(PlannerVelocity, DesiredVelocityIsLiftedWhenItsTransitionLeavesTheBand) {
   // waypoint is now behind it at the same altitude (a turnaround): v'_des = (-3, 0, 0)
   // (the paper's single-segment primitive, whose one t_v is shared with the reversal)
   PlannerParams params;  // z_min 0.6
+  params.j_max = 20;     // the |dv| = 6.1 below is for j_max 20
   params.solver.settle_segment = false;
   VelocityPlanInput in;
   in.p_hat = Vector3d(20, 0, 1.8);

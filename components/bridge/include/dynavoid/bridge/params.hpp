@@ -51,9 +51,11 @@ struct BridgeParams {
   double yaw_fixed = std::numeric_limits<double>::quiet_NaN();
   /// Horizontal speed above which velocity mode turns to face the motion, m/s.
   double yaw_velocity_threshold = 0.5;
-  /// Yaw rate limit of the setpoint, rad/s. Below the paper's omega_max (1.5 rad/s) so
-  /// that perception keeps accepting clouds while the vehicle turns.
-  double max_yaw_rate = 1.0;
+  /// Yaw rate limit of the setpoint, rad/s. Below the paper's omega_max (1.5 rad/s, the
+  /// egomotion gate) with room for the controller's overshoot, so that perception keeps
+  /// accepting clouds while the vehicle turns (at 1.5, crossing-20 had up to half of
+  /// its clouds gated).
+  double max_yaw_rate = 1.2;
   /// Use VehicleLocalPosition ax/ay/az as VehicleState.a when newer than accel_max_age_s.
   bool use_local_position_accel = true;
   double accel_max_age_s = 0.1;
