@@ -138,10 +138,10 @@ FlightStats fly(const std::vector<Crosser>& crossers, const PlannerParams& param
     st.p = next.p;
     st.v = next.v;
     st.a = next.a;
-    // The camera turns toward the commanded yaw at the bridge's rate limit (1 rad/s).
+    // The camera turns toward the commanded yaw at the bridge's rate limit (1.2 rad/s).
     if (std::isfinite(r.primitive.yaw)) {
       const double err = std::remainder(r.primitive.yaw - yaw, 2 * M_PI);
-      yaw = std::remainder(yaw + std::clamp(err, -1.0 * dt, 1.0 * dt), 2 * M_PI);
+      yaw = std::remainder(yaw + std::clamp(err, -1.2 * dt, 1.2 * dt), 2 * M_PI);
     }
     fs.a_sum += st.a.norm();
     fs.v_sum += st.v.norm();
@@ -234,9 +234,10 @@ TEST(PlannerClosedLoop, RandomCrossersNoCollision) {
               fallbacks, no_safe);
   // THEN the vehicle touches no crosser. A side-on crosser faster than about 0.92 times
   // the vehicle's speed keeps a constant bearing outside the 42.6 deg half-FOV until
-  // contact; the yaw scan (planner.yaw_scan_deg) is what brings those into view. With
-  // PL_YAW_SCAN=0 these worlds have 17 collision substeps, every one with a crosser
-  // never seen.
+  // contact; the yaw scan (planner.yaw_scan_deg) brings those into view. With j_max 20
+  // (PL_JMAX=20) and PL_YAW_SCAN=0 these worlds have 17 collision substeps, every one
+  // with a crosser never seen; with j_max 20 and the scan, or the default 14 either
+  // way, none (these crossers are timed for the nominal schedule).
   EXPECT_EQ(total_collisions, 0);
   EXPECT_EQ(unseen, 0);
   EXPECT_EQ(worlds_failed, 0);
