@@ -14,6 +14,7 @@ d_t: 0.2                  # s, interval of the track-point displacement (velocit
 v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
 s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)
 dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
+report_unconfirmed_velocity: true  # an unknown track whose last observation moved reports its filter velocity (class stays unknown) while it is confirmed (extension); false: zero
 dynamic_release: 3        # consecutive static classifications that make a dynamic track static
                           # again (then S_c applies); 0: dynamic while tracked
 dynamic_hold_travel: 0.3  # m, no release while the track point moved more than this over its

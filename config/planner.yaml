@@ -31,6 +31,7 @@ view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than th
 blind_speed: 0.5            # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. crossing-20 oracle, 120 worlds (planner_sim_loop, seeds 101-220): 2.4 collisions a world against 6.2 without; never-seen crossers had been a quarter of the collisions (earlier, with the single-segment primitive, 1.5 made the vehicle orbit a turnaround waypoint)
 yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (extension); 0: camera along v_des. crossing-20 oracle (planner_sim_loop, seeds 221-340): 0.54 collisions a world against 1.39 without
 yaw_scan_period_s: 1.2      # s, one sweep left, right and back (the bridge limits the yaw rate to 1 rad/s)
+unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -550,4 +551,40 @@ TEST(PerceptionParams, TrackPointBearingIsReadAndABadValueNamesTheKey) {
   } catch (const runtime::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("track_point_bearing"), std::string::npos) << e.what();
   }
+}
+
+TEST(PerceptionEstimator, UnconfirmedMoverReportsItsFilterVelocity) {
+  // GIVEN a face moving at 1 m/s along +y before a still camera, dynamic_confirm 6
+  // (the first velocity observation needs 0.75 d_t = 0.15 s of track, then six moving
+  // observations in a row confirm it)
+  const auto run = [](bool report) {
+    PerceptionParams p = paper();
+    p.dynamic_confirm = 6;
+    p.report_unconfirmed_velocity = report;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    int first_moving_unknown = -1, first_dynamic = -1;
+    double vy_unknown = 0;
+    for (int k = 0; k <= 20; ++k) {
+      const double t = k * kFrame;
+      const ObstacleSet& s = per.process(face_at(t, -1.0 + t), cam, intrinsics());
+      for (const auto& o : s.obstacles) {
+        if (o.cls == ObstacleClass::kUnknown && o.velocity.norm() > 0 && first_moving_unknown < 0)
+          first_moving_unknown = k, vy_unknown = o.velocity.y();
+        if (o.cls == ObstacleClass::kDynamic && first_dynamic < 0) first_dynamic = k;
+      }
+    }
+    return std::make_tuple(first_moving_unknown, first_dynamic, vy_unknown);
+  };
+  // THEN with the switch on, the still unknown track carries its filter velocity
+  // (about 1 m/s along +y) frames before it is confirmed dynamic
+  const auto [mu_on, dyn_on, vy_on] = run(true);
+  ASSERT_GE(mu_on, 0);
+  ASSERT_GE(dyn_on, 0);
+  EXPECT_LE(mu_on + 5, dyn_on);
+  EXPECT_NEAR(vy_on, 1.0, 0.15);
+  // AND with it off an unknown track reports no velocity; confirmation is unchanged
+  const auto [mu_off, dyn_off, vy_off] = run(false);
+  EXPECT_EQ(mu_off, -1);
+  EXPECT_EQ(dyn_off, dyn_on);
 }

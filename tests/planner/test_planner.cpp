@@ -159,6 +159,29 @@ TEST(PlannerStep, StaticModeDiffersFromDynamicOnACrosser) {
   EXPECT_GT((rd.v_des - rs.v_des).norm(), 0.1);
 }
 
+TEST(PlannerStep, AnUnknownObstacleWithAVelocityIsDynamic) {
+  // GIVEN the crosser of the test above, reported with class unknown and its velocity
+  // (a mover perception has not confirmed yet)
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  obs.obstacles.push_back(obstacle(Vector3d(6, -4, 0.9), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 2, 0)));
+  obs.obstacles[0].cls = ObstacleClass::kUnknown;
+  const auto st = state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0);
+  PlannerParams p = fixed_params();
+  Planner on(p);
+  p.unknown_with_velocity_dynamic = false;
+  Planner off(p);
+  // THEN it is avoided as the dynamic crosser it is; with the switch off it is a static
+  // box 4 m off the path, and the way is free
+  const auto r_on = on.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
+  const auto r_off = off.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
+  EXPECT_NE(r_on.status, PlanStatus::kFree);
+  EXPECT_EQ(r_off.status, PlanStatus::kFree);
+  // AND an unknown obstacle without a velocity stays static
+  obs.obstacles[0].velocity.setZero();
+  EXPECT_EQ(on.step(st, obs, Vector3d(20, 0, 1.2), 10.0).status, PlanStatus::kFree);
+}
+
 TEST(PlannerStep, BadObstaclesAreCountedAndSkipped) {
   Planner planner(fixed_params());
   ObstacleSet obs;

@@ -97,6 +97,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("v_dy", p.v_dy);
   r.get("s_c", p.s_c);
   r.get("dynamic_confirm", p.dynamic_confirm);
+  r.get("report_unconfirmed_velocity", p.report_unconfirmed_velocity);
   r.get("dynamic_release", p.dynamic_release);
   r.get("dynamic_hold_travel", p.dynamic_hold_travel);
   r.get("reid_max_feature_distance", p.reid_max_feature_distance);

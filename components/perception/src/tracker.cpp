@@ -307,7 +307,10 @@ Obstacle Tracker::make_obstacle(const Track& tr) const {
   o.id = tr.id;
   o.cls = tr.cls;
   o.position = tr.position;
-  o.velocity = tr.cls == ObstacleClass::kDynamic ? tr.kf.velocity() : Eigen::Vector3d::Zero();
+  const bool unconfirmed_mover = p_.report_unconfirmed_velocity && tr.cls == ObstacleClass::kUnknown &&
+                                 tr.has_velocity_obs && tr.dynamic_count > 0;
+  o.velocity = tr.cls == ObstacleClass::kDynamic || unconfirmed_mover ? tr.kf.velocity()
+                                                                       : Eigen::Vector3d::Zero();
   o.aabb_min = tr.position + tr.aabb_min_offset;
   o.aabb_max = tr.position + tr.aabb_max_offset;
   o.track_point = tr.position + tr.track_point_offset;

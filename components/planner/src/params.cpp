@@ -105,6 +105,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("blind_speed", p.blind_speed);
   r.get("yaw_scan_deg", p.yaw_scan_deg);
   r.get("yaw_scan_period_s", p.yaw_scan_period_s);
+  r.get("unknown_with_velocity_dynamic", p.unknown_with_velocity_dynamic);
 
   runtime::ParamReader s = r.child("solver");
   s.get("max_evaluations", p.solver.max_evaluations);

@@ -159,8 +159,10 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
     }
     PlannerObstacle po;
     po.id = o.id;
-    po.dynamic = mode_ == PlannerMode::kDynamic && o.cls == ObstacleClass::kDynamic &&
-                 !o.from_static_map;
+    const bool moving_unknown = params_.unknown_with_velocity_dynamic &&
+                                o.cls == ObstacleClass::kUnknown && o.velocity.squaredNorm() > 0;
+    po.dynamic = mode_ == PlannerMode::kDynamic &&
+                 (o.cls == ObstacleClass::kDynamic || moving_unknown) && !o.from_static_map;
     po.velocity = po.dynamic ? o.velocity : Eigen::Vector3d::Zero();
     const Eigen::Vector3d shift = predict_obstacle(Eigen::Vector3d::Zero(), po.velocity, tau_obs);
     po.box_min = o.aabb_min + shift;

@@ -67,6 +67,10 @@ struct PerceptionParams {
   double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
   int dynamic_confirm = 6;      ///< consecutive dynamic classifications to become dynamic
+  /// A track not yet classified (kUnknown) whose last velocity observation was moving
+  /// reports its filter velocity while dynamic_confirm counts (extension): the planner
+  /// can act on a mover before it is confirmed. Its class stays unknown. false: zero.
+  bool report_unconfirmed_velocity = true;
   /// Consecutive static classifications that turn a dynamic track static again
   /// (then the S_c rule applies); 0 = a dynamic track stays dynamic while tracked.
   int dynamic_release = 3;

@@ -89,6 +89,10 @@ struct PlannerParams {
   /// bearing outside the FOV until contact. 0 disables (camera along v_des).
   double yaw_scan_deg = 20.0;
   double yaw_scan_period_s = 1.2;      ///< s, one full sweep (left, right and back)
+  /// An obstacle of class unknown that comes with a velocity (perception's
+  /// report_unconfirmed_velocity: a mover not yet confirmed) is treated as dynamic
+  /// (extension). false: every unknown obstacle is static, as before.
+  bool unknown_with_velocity_dynamic = true;
   SolverParams solver;
   FrontEndParams frontend;
 
