@@ -366,7 +366,7 @@ int main(int argc, char** argv) {
         const auto& f = first_sight[c.obstacle_id];
         std::printf("first_sight=(range %.2f bearing %.0f speed %.2f) ", f[0], f[1], f[2]);
       }
-      std::printf("collision t=%.2f id=%u known_for=%.2f rel=(%.2f,%.2f,%.2f) v_obs=(%.2f,%.2f) yaw=%.0f "
+      std::printf("t=%.2f id=%u known_for=%.2f rel=(%.2f,%.2f,%.2f) v_obs=(%.2f,%.2f) yaw=%.0f "
                   "p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "
                   "considered=%d dropped=%d prepared=%zu\n", c.t, c.obstacle_id, known_for, rel.x(),
                   rel.y(), rel.z(), vo.x(), vo.y(), simulator.vehicle().yaw * 180 / M_PI,
