@@ -398,7 +398,8 @@ int main(int argc, char** argv) {
         }
       }
     }
-    while (r->take_next_sample(data, &info) == ReturnCode_t::RETCODE_OK) {
+    // !g_stop first: echo --count N stops at N even when more samples are queued.
+    while (!g_stop && r->take_next_sample(data, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       any = true;
       ++n;
