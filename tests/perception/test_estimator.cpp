@@ -584,7 +584,7 @@ TEST(PerceptionEstimator, UnconfirmedMoverReportsItsFilterVelocity) {
   EXPECT_LE(mu_on + 5, dyn_on);
   EXPECT_NEAR(vy_on, 1.0, 0.15);
   // AND with it off an unknown track reports no velocity; confirmation is unchanged
-  const auto [mu_off, dyn_off, vy_off] = run(false);
-  EXPECT_EQ(mu_off, -1);
-  EXPECT_EQ(dyn_off, dyn_on);
+  const auto off = run(false);
+  EXPECT_EQ(std::get<0>(off), -1);
+  EXPECT_EQ(std::get<1>(off), dyn_on);
 }
