@@ -1,7 +1,7 @@
 # dynavoid planner core parameters (components/planner/README.md). Every key is optional;
 # unknown keys are an error. Units SI. Values from the paper's Table 2 where it has them.
 mode: dynamic               # "dynamic" (paper) | "static": every obstacle static (baseline)
-v_max: 3.0                  # m/s, speed limit and |v'_des| (paper's crossing test averages 2.24)
+v_max: 3.5                  # m/s, speed limit and |v'_des|. crossing-20 oracle (planner_sim_loop, 120 worlds each): 0.32 collisions a world, v_mean 2.31 (3.0: 0.73 / 2.25 with blind_speed 0.5; 4.0: 0.17 / 2.43); the paper's crossing test averages 2.24
 a_max: 6.0                  # m/s^2, acceleration limit of eq. 20 (Table 2)
 j_max: 14.0                 # m/s^3, jerk limit of eq. 16/20 (a_max in 0.43 s): the tilt rate ~j/g stays under egomotion's 1.5 rad/s gate (omega_max, Table 2); crossing-20 with the yaw at <= 1.2 rad/s: 3 % of the states over the gate, 13 % with 20
 eta1: 10.0                  # eq. 20 weight of t_v (Table 2)
@@ -26,9 +26,11 @@ band_desired_velocity: true   # v'_des too is lifted (same speed) until its tran
 proposals_from_current: true  # also project the current relative velocity v̂_n - v_obs (the paper's v_rel)
 current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_des| (eq. 14 from the current velocity)
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
+transition_check: true      # also check the transition (eq. 16-17, the way while the velocity changes) against the kept boxes moved on at their velocities; a candidate cutting through one is passed over for one that does not, else the one whose contact comes latest (extension). crossing-20 oracle (planner_sim_loop, seeds 101-220 / 221-340): 0.23 / 0.26 collisions a world against 0.38 / 0.38 without
+transition_check_dt: 0.04   # s, sampling step of that check
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
-blind_speed: 0.5            # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. crossing-20 oracle, 120 worlds (planner_sim_loop, seeds 101-220): 2.4 collisions a world against 6.2 without; never-seen crossers had been a quarter of the collisions (earlier, with the single-segment primitive, 1.5 made the vehicle orbit a turnaround waypoint)
+blind_speed: 0.15           # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. Turning nearly in place keeps the vehicle out of the crossers' band until its camera faces the way. crossing-20 oracle at v_max 3.5 (planner_sim_loop, seeds 101-220): 0.32 collisions a world; 0.25: 0.28; 0.1: 0.23 but v_mean 2.24; at v_max 3.0: 0.5 gave 0.73 (v_mean 2.25), 0.25 0.42 (2.20), 0.1 0.33 (2.06)
 yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (extension); 0: camera along v_des. crossing-20 oracle (planner_sim_loop, seeds 221-340): 0.54 collisions a world against 1.39 without
 yaw_scan_period_s: 1.2      # s, one sweep left, right and back (the bridge limits the yaw rate to 1 rad/s)
 unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static

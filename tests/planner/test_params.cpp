@@ -117,6 +117,8 @@ TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
   EXPECT_EQ(p.solver.settle_segment, d.solver.settle_segment);
   EXPECT_DOUBLE_EQ(sp.obstacle_memory_s, ds.obstacle_memory_s);
   EXPECT_DOUBLE_EQ(p.v_max, d.v_max);
+  EXPECT_DOUBLE_EQ(p.blind_speed, d.blind_speed);
+  EXPECT_EQ(p.transition_check, d.transition_check);
   EXPECT_DOUBLE_EQ(p.j_max, d.j_max);
   EXPECT_DOUBLE_EQ(p.collision_horizon_s, d.collision_horizon_s);
   EXPECT_EQ(p.mode, d.mode);

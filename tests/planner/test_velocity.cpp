@@ -87,6 +87,7 @@ TEST(PlannerVelocity, ReachabilityRejectsProposalsAboveVmax) {
   // |v_des|^2 = 9 + (n.v'_des)^2 (c^2 - 1) with c = 4/3: y sides 9 + 7/37 > 9,
   // z sides 9 + 0.7 > 9. With v_max = 3 none is reachable.
   PlannerParams params;
+  params.v_max = 3.0;
   params.max_lag_iterations = 0;
   params.second_level_proposals = false;
   const Vector3d c(5, 0, 1.5), half(0.5, 0.4, 1.1), v_obs(-4, 0, 0);
@@ -269,4 +270,58 @@ TEST(PlannerVelocity, DesiredVelocityIsLiftedWhenItsTransitionLeavesTheBand) {
   EXPECT_EQ(r1.status, VelocityStatus::kFree);
   // the lifted transition's lowest point (eq. 17 closed form) is above z_min
   EXPECT_GE(lowest(on, r1.v_des), params.z_min - 0.02);
+}
+
+TEST(PlannerVelocity, TransitionCheckAvoidsCuttingThroughABox) {
+  // GIVEN the vehicle at 2 m/s along +x with its waypoint to the side (-y), and a static
+  // box ahead and to the right, beside the straight ray of v'_des = (0, -3, 0).
+  PlannerParams params;
+  params.z_min = -1e9;  // no altitude band in this scene
+  const Vector3d p(0, 0, 1.5);
+  std::vector<PlannerObstacle> obs{box(Vector3d(1.4, -0.5, 1.5), Vector3d(0.3, 0.3, 1.0))};
+  VelocityPlanInput in = input(obs, p);
+  in.v_n = Vector3d(2, 0, 0);
+  in.waypoint = p + Vector3d(0, -20, 0);
+  const Vector3d v_prime(0, -3, 0);
+  const Vector3d lo = obs[0].box_min - Vector3d::Constant(params.r_safe());
+  const Vector3d hi = obs[0].box_max + Vector3d::Constant(params.r_safe());
+  auto enters = [&](const MotionPrimitive& tr) {
+    for (double t = 0; t <= tr.duration(); t += 0.005)
+      if (box_dist(p + sample(tr, t).p, lo, hi) == 0) return true;
+    return false;
+  };
+  // The ray of v'_des misses the inflated box, but the way to v'_des (the transition of
+  // the lag compensation, eq. 16-17) runs through it: x keeps growing while vx decays.
+  params.transition_check = false;
+  VelocityPlanner without(params);
+  const auto r0 = without.plan(in);
+  EXPECT_EQ(r0.status, VelocityStatus::kFree);
+  EXPECT_NEAR((r0.v_des - v_prime).norm(), 0, 1e-12);
+  ASSERT_TRUE(enters(without.transition(in.v_n, in.a_n, v_prime)));
+  // WHEN the transition is checked
+  params.transition_check = true;
+  VelocityPlanner with(params);
+  const auto r = with.plan(in);
+  // THEN a proposal is chosen whose own transition stays out of the box: it passes the
+  // box on its far (+y) side and keeps going
+  EXPECT_EQ(r.status, VelocityStatus::kAvoiding);
+  EXPECT_GT(r.v_des.x(), 1.0);
+  EXPECT_GT(r.v_des.y(), 0.0);
+  EXPECT_TRUE(r.safe);
+  EXPECT_TRUE(r.transition_clear);
+  EXPECT_GE(r.transition_rejected, 0);
+  EXPECT_FALSE(enters(with.transition(in.v_n, in.a_n, r.v_des)));
+  EXPECT_LE(r.v_des.norm(), params.v_max + 1e-9);
+}
+
+TEST(PlannerVelocity, TransitionCheckKeepsDesiredVelocityWhenItsWayIsClear) {
+  // GIVEN the scene of FreePathKeepsDesiredVelocity (a box well beside the path)
+  PlannerParams params;
+  VelocityPlanner vp(params);
+  std::vector<PlannerObstacle> obs{box(Vector3d(5, 3, 1.5), Vector3d(0.5, 0.5, 0.5))};
+  const auto r = vp.plan(input(obs));
+  // THEN v'_des is kept and nothing was passed over
+  EXPECT_EQ(r.status, VelocityStatus::kFree);
+  EXPECT_TRUE(r.transition_clear);
+  EXPECT_EQ(r.transition_rejected, 0);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dynavoid/planner/kinematics.hpp"
 
@@ -79,9 +80,29 @@ bool VelocityPlanner::within_speed(const Eigen::Vector3d& v) const {
 }
 
 bool VelocityPlanner::in_band(const Eigen::Vector3d& v) const {
+  return in_band(transition(v_cur_, a_cur_, v), v);
+}
+
+double VelocityPlanner::transition_contact(const MotionPrimitive& tr, int active) const {
+  constexpr double kClear = std::numeric_limits<double>::infinity();
+  const double T = tr.duration();
+  if (!(T > 0)) return kClear;
+  const int steps = std::max(1, static_cast<int>(std::ceil(T / params_.transition_check_dt)));
+  for (int i = 1; i <= steps; ++i) {
+    const double t = T * i / steps;
+    const Eigen::Vector3d p = apex_ + sample(tr, t).p;
+    for (int k = 0; k < active; ++k) {
+      if (base_[k].kind() != ForbiddenPyramid::Kind::kPyramid) continue;
+      const Eigen::Vector3d q = p - vobs_[k] * t;  // the box moved on by v_obs t
+      if ((q.array() > lo_[k].array()).all() && (q.array() < hi_[k].array()).all()) return t;
+    }
+  }
+  return kClear;
+}
+
+bool VelocityPlanner::in_band(const MotionPrimitive& tr, const Eigen::Vector3d& v) const {
   // Altitude band [z_min, z_max]: along the transition to v (the lag of eq. 16-17, the
   // same closed form as the lag compensation) and then at v over the horizon.
-  const MotionPrimitive tr = transition(v_cur_, a_cur_, v);
   const double t_v = tr.duration();
   double z_lo = apex_.z(), z_hi = apex_.z();
   for (int k = 1; k <= 4; ++k) {
@@ -115,7 +136,11 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
   const int n = static_cast<int>(order_.size());
   Selection sel;
   cands_.clear();
-  if (first_violated(v_prime, n) == n) {  // v'_des itself is safe
+  transition_rejected_ = 0;
+  // v'_des itself is safe (and, with transition_check, so is the way to it).
+  const bool prime_safe = first_violated(v_prime, n) == n;
+  if (prime_safe && (!params_.transition_check ||
+                     transition_clear(transition(v_cur_, a_cur_, v_prime), n))) {
     sel.found = true;
     sel.v = v_prime;
     sel.active = n;
@@ -175,12 +200,38 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
     if (ca.cost != cb.cost) return ca.cost < cb.cost;
     return a < b;
   });
+  // With transition_check, the first whose transition is also clear; when none is,
+  // v'_des if no pyramid forbids it, else the first in the band (the paper's choice).
   const Candidate* best = nullptr;
+  const Candidate* latest = nullptr;  // in the band, latest first contact of its transition
+  double latest_t = -1;
   for (int c : order_cands_) {
-    if (!in_band(cands_[c].v)) continue;
-    best = &cands_[c];
-    break;
+    const MotionPrimitive tr = transition(v_cur_, a_cur_, cands_[c].v);
+    if (!in_band(tr, cands_[c].v)) continue;
+    if (!params_.transition_check) {
+      best = &cands_[c];
+      break;
+    }
+    const double tc = transition_contact(tr, cands_[c].max_active);
+    if (!(tc < 1e300)) {
+      best = &cands_[c];
+      break;
+    }
+    if (tc > latest_t) {
+      latest_t = tc;
+      latest = &cands_[c];
+    }
+    ++transition_rejected_;
   }
+  const Candidate* first_in_band = latest;
+  sel.transition_clear = best != nullptr;
+  if (!best && prime_safe) {
+    sel.found = true;
+    sel.v = v_prime;
+    sel.active = n;
+    return sel;
+  }
+  if (!best) best = first_in_band;
   if (best) {
     sel.found = true;
     sel.v = best->v;
@@ -239,20 +290,33 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   }
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return dist_[a] < dist_[b]; });
   vobs_.resize(n);
-  for (int k = 0; k < n; ++k) vobs_[k] = obs_[order_[k]].velocity;
+  lo_.resize(n);
+  hi_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    vobs_[k] = obs_[order_[k]].velocity;
+    lo_[k] = obs_[order_[k]].box_min - inflate;
+    hi_[k] = obs_[order_[k]].box_max + inflate;
+  }
   build_pyramids(base_, in.p_hat, 0.0);
 
-  // Line 2: collision check of v'_des.
+  // Line 2: collision check of v'_des (with transition_check, also of the way to it).
   const int first = first_violated(res.v_des_prime, n);
   for (int k = 0; k < n; ++k) res.violated += violates(k, res.v_des_prime) ? 1 : 0;
-  if (first == n) {
+  if (first == n && (!params_.transition_check ||
+                     transition_clear(transition(v_cur_, a_cur_, res.v_des_prime), n))) {
     res.status = VelocityStatus::kFree;
     return res;
   }
-  const int min_active = first + 1;  // never drop the nearest threat
+  const int min_active = first == n ? n : first + 1;  // never drop the nearest threat
 
   Selection sel = select(res.v_des_prime, nullptr, min_active);
   res.candidates = static_cast<int>(cands_.size());
+  res.transition_rejected = transition_rejected_;
+  res.transition_clear = sel.transition_clear;
+  if (first == n && sel.found && sel.v == res.v_des_prime) {  // no proposal does better
+    res.status = VelocityStatus::kFree;
+    return res;
+  }
   if (!sel.found) {
     res.status = VelocityStatus::kNoSafeVelocity;
     res.safe = false;
@@ -281,6 +345,8 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
     res.candidates = static_cast<int>(cands_.size());
     if (!again.found) break;  // keep the previous choice
     sel = again;
+    res.transition_clear = sel.transition_clear;
+    res.transition_rejected = transition_rejected_;
   }
 
   res.v_des = sel.v;

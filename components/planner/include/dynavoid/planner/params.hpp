@@ -48,7 +48,7 @@ struct FrontEndParams {
 
 struct PlannerParams {
   std::string mode = "dynamic";        ///< "dynamic" | "static"
-  double v_max = 3.0;                  ///< m/s, speed limit, |v'_des| (Algorithm 2 line 1)
+  double v_max = 3.5;                  ///< m/s, speed limit, |v'_des| (Algorithm 2 line 1)
   double a_max = 6.0;                  ///< m/s^2, Table 2
   double j_max = 14.0;                 ///< m/s^3, jerk limit (eq. 16, 20)
   double eta1 = 10.0;                  ///< eq. 20 weight of t_v, Table 2
@@ -70,6 +70,12 @@ struct PlannerParams {
   int escape_faces = 4;                ///< 1-4 nearest faces an escape may leave by (1: least penetration)
   double z_min = 0.6;                  ///< m, lowest altitude a proposal may aim at
   bool second_level_proposals = true;  ///< project a proposal onto the pyramid it violates
+  /// Check the transition itself (extension): a candidate whose transition (eq. 16-17,
+  /// the path while the velocity changes) enters a kept obstacle's inflated box, moved on
+  /// at its velocity, is passed over when another candidate's is clear. The pyramids
+  /// test straight relative rays from p̂_n and from p̂_n + d_uav only.
+  bool transition_check = true;
+  double transition_check_dt = 0.04;   ///< s, sampling step of that check
   double z_max = 1e9;                  ///< m, highest altitude a proposal may aim at (extension)
   /// The paper's v_rel is the CURRENT relative velocity v_n - v_obs (section 4.2, Fig. 7):
   /// also project v̂_n - v_obs onto the pyramid sides, not only v'_des - v_obs.
@@ -82,7 +88,7 @@ struct PlannerParams {
   /// (horizontally) away from the direction to w_p, the camera has not looked where the
   /// vehicle is going, so |v'_des| <= blind_speed until the yaw has turned. 0 disables.
   double view_half_angle_deg = 42.6;   ///< deg, half the camera's horizontal FOV
-  double blind_speed = 0.5;            ///< m/s, |v'_des| cap outside the view; 0: off
+  double blind_speed = 0.15;           ///< m/s, |v'_des| cap outside the view; 0: off
   /// Yaw scan (extension): while moving, the heading sweeps a triangle wave of this
   /// amplitude about the direction of v_des, so the camera also looks to the sides,
   /// where a crosser on a collision course faster than ~0.9 |v| stays at a constant

@@ -51,6 +51,8 @@ struct VelocityPlanResult {
   int violated = 0;             ///< pyramids violated by v'_des
   int lag_iterations = 0;       ///< shifts by d_uav / d_obs performed
   int candidates = 0;           ///< proposals evaluated (last selection)
+  int transition_rejected = 0;  ///< candidates passed over for their transition (last selection)
+  bool transition_clear = true; ///< the chosen v_des's transition stays out of the kept boxes
   int chosen_obstacle = -1;     ///< index (into input) of the pyramid the choice came from
   double cost = 0;              ///< |v_des - v'_des|, m/s
   bool band_lifted = false;     ///< v'_des was lifted to stay in the altitude band
@@ -111,6 +113,7 @@ class VelocityPlanner {
     int active = 0;
     int source = -1;
     double cost = 0;
+    bool transition_clear = true;
   };
 
   void build_pyramids(std::vector<ForbiddenPyramid>& out, const Eigen::Vector3d& apex,
@@ -119,6 +122,14 @@ class VelocityPlanner {
   bool violates(int rank, const Eigen::Vector3d& v) const;
   bool within_speed(const Eigen::Vector3d& v) const;  // |v| <= v_max
   bool in_band(const Eigen::Vector3d& v) const;  // altitude band along the transition
+  bool in_band(const MotionPrimitive& tr, const Eigen::Vector3d& v) const;
+  // The transition's path stays out of the inflated boxes of ranks [0, active), each
+  // moved on at its velocity (ranks the vehicle is already inside are left to the escape).
+  bool transition_clear(const MotionPrimitive& tr, int active) const {
+    return !(transition_contact(tr, active) < 1e300);
+  }
+  // Time of the transition's first sample inside such a box; +inf when clear.
+  double transition_contact(const MotionPrimitive& tr, int active) const;
   void add_candidate(const Eigen::Vector3d& v, int source);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
 
@@ -134,8 +145,10 @@ class VelocityPlanner {
   std::vector<ForbiddenPyramid> shifted_;    // by rank, after the lag shift
   bool use_shifted_ = false;
   std::vector<Eigen::Vector3d> vobs_;        // by rank
+  std::vector<Eigen::Vector3d> lo_, hi_;     // by rank, inflated boxes at p̂_n's time
   std::vector<Candidate> cands_;
   std::vector<int> order_cands_;  // candidate indices in selection order
+  int transition_rejected_ = 0;   // of the last select()
 };
 
 }  // namespace dynavoid::planner
