@@ -28,6 +28,7 @@ current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_d
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 transition_check: true      # also check the transition (eq. 16-17, the way while the velocity changes) against the kept boxes moved on at their velocities; a candidate cutting through one is passed over for one that does not, else the one whose contact comes latest (extension). crossing-20 oracle (planner_sim_loop, seeds 101-220 / 221-340): 0.23 / 0.26 collisions a world against 0.38 / 0.38 without
 transition_check_dt: 0.04   # s, sampling step of that check
+transition_check_max: 24    # candidates passed over at most (then the latest contact among them): bounds the step time with many obstacles
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
 blind_speed: 0.15           # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. Turning nearly in place keeps the vehicle out of the crossers' band until its camera faces the way. crossing-20 oracle at v_max 3.5 (planner_sim_loop, seeds 101-220): 0.32 collisions a world; 0.25: 0.28; 0.1: 0.23 but v_mean 2.24; at v_max 3.0: 0.5 gave 0.73 (v_mean 2.25), 0.25 0.42 (2.20), 0.1 0.33 (2.06)

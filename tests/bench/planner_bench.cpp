@@ -40,10 +40,11 @@ ObstacleSet make_world(int n, unsigned seed) {
   return set;
 }
 
-void BM_PlannerStep(benchmark::State& state) {
+void run_planner_step(benchmark::State& state, bool transition_check) {
   const int n = static_cast<int>(state.range(0));
   PlannerParams params;
   params.t_pl_fixed_s = 0.0;
+  params.transition_check = transition_check;
   Planner planner(params);
   std::vector<ObstacleSet> worlds;
   for (unsigned s = 0; s < 16; ++s) worlds.push_back(make_world(n, s + 1));
@@ -75,7 +76,14 @@ void BM_PlannerStep(benchmark::State& state) {
   state.counters["t_opt_p50_us"] = 1e6 * pct(t_opt, 0.5);
   state.counters["t_opt_p99_us"] = 1e6 * pct(t_opt, 0.99);
 }
+void BM_PlannerStep(benchmark::State& state) { run_planner_step(state, true); }
 BENCHMARK(BM_PlannerStep)
+    ->Arg(5)->Arg(20)->Arg(50)->Arg(100)
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("p99", p99);
+// Baseline of the same run: without the transition check (planner.transition_check).
+void BM_PlannerStepNoTransitionCheck(benchmark::State& state) { run_planner_step(state, false); }
+BENCHMARK(BM_PlannerStepNoTransitionCheck)
     ->Arg(5)->Arg(20)->Arg(50)->Arg(100)
     ->Unit(benchmark::kMicrosecond)
     ->ComputeStatistics("p99", p99);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "dynavoid/common/types.hpp"
 #include "dynavoid/planner/kinematics.hpp"
@@ -242,4 +243,34 @@ TEST(PlannerPrimitive, SettleSegmentReversesAnOpposingFullAcceleration) {
   EXPECT_NEAR(smallest_settle_t_v(st.v, st.a, v_des, params.a_max, params.j_max,
                                   params.solver.t_v_min, params.solver.t_v_max),
               0.6, 1e-3);
+}
+
+TEST(PlannerPrimitive, BoundaryOptimumIsNotAFallback) {
+  // GIVEN velocity changes whose cheapest t_v is the smallest feasible one (the bound of
+  // |a_{n+1}| or |J| active), which COBYLA approaches from the infeasible side
+  PlannerParams params;
+  PrimitiveSolver solver(params);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uv(-3, 3), ua(-5, 5);
+  int feasible_starts = 0;
+  for (int i = 0; i < 300; ++i) {
+    PrimitiveStart st;
+    st.p = Eigen::Vector3d(0, 0, 1.2);
+    st.v = Eigen::Vector3d(uv(rng), uv(rng), 0) * (2.0 / 3.0);  // |v| < 2.9: no speed bound
+    st.a = Eigen::Vector3d(ua(rng), ua(rng), 0);
+    if (st.a.norm() > 5) st.a *= 5 / st.a.norm();  // within a_max (6)
+    Eigen::Vector3d v_des(uv(rng), uv(rng), 0);
+    if (v_des.norm() > 3) v_des *= 3 / v_des.norm();  // the planner asks at most v_max
+    bool feasible = false;
+    smallest_settle_t_v(st.v, st.a, v_des, params.a_max, params.j_max, params.solver.t_v_min,
+                        params.solver.t_v_max, &feasible);
+    if (!feasible) continue;
+    ++feasible_starts;
+    const auto sol = solver.solve(st, v_des, Eigen::Vector3d(20, 0, 1.2));
+    EXPECT_TRUE(sol.feasible);
+  }
+  // THEN every solve with a feasible closed-form start ends in NLopt's answer (within
+  // xtol of that boundary counts as the boundary), none in the fallback
+  EXPECT_GT(feasible_starts, 200);
+  EXPECT_EQ(solver.fallbacks(), 0u);
 }

@@ -34,6 +34,7 @@ Validation PlannerParams::validate() const {
           require_non_negative("approach_decel", approach_decel),
           require_positive("escape_speed", escape_speed),
           require_range("transition_check_dt", transition_check_dt, 1e-3, 1.0),
+          require_range("transition_check_max", transition_check_max, 1, 100000),
           require_positive("yaw_min_speed", yaw_min_speed),
           require_non_negative("view_half_angle_deg", view_half_angle_deg),
           require_non_negative("blind_speed", blind_speed),
@@ -100,6 +101,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("second_level_proposals", p.second_level_proposals);
   r.get("transition_check", p.transition_check);
   r.get("transition_check_dt", p.transition_check_dt);
+  r.get("transition_check_max", p.transition_check_max);
   r.get("z_max", p.z_max);
   r.get("proposals_from_current", p.proposals_from_current);
   r.get("current_velocity_weight", p.current_velocity_weight);

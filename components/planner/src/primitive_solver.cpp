@@ -168,6 +168,13 @@ PrimitiveSolution PrimitiveSolver::solve(const PrimitiveStart& start, const Eige
     nlopt_set_initial_step1(as_opt(opt_), std::max(0.05 * x, 1e-3));
     const nlopt_result rc = nlopt_optimize(as_opt(opt_), &x, &f);
     s.nlopt_result = static_cast<int>(rc);
+    // COBYLA may end a hair outside a constraint: the optimum is often the smallest
+    // feasible t_v itself (the bound of |a_{n+1}| or |J| is active), approached from the
+    // infeasible side within xtol. Such an end is the boundary t_fb, not a failure.
+    const double tol = std::max(1e-4, 2 * params_.solver.xtol_rel * t_fb);
+    if (rc > 0 && std::isfinite(x) && violation(x) > 1e-6 && x < t_fb && t_fb - x <= tol &&
+        violation(t_fb) <= 1e-6)
+      x = t_fb;
     if (rc > 0 && std::isfinite(x) && violation(x) <= 1e-6) {
       used_nlopt = true;
       t = (violation(t_fb) <= 1e-6 && objective(t_fb) < objective(x)) ? t_fb : x;

@@ -23,6 +23,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
   vobs_.reserve(kReserve);
   cands_.reserve(16 * kReserve);
   order_cands_.reserve(16 * kReserve);
+  path_.reserve(kReserve);
 }
 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
@@ -88,16 +89,28 @@ double VelocityPlanner::transition_contact(const MotionPrimitive& tr, int active
   const double T = tr.duration();
   if (!(T > 0)) return kClear;
   const int steps = std::max(1, static_cast<int>(std::ceil(T / params_.transition_check_dt)));
-  for (int i = 1; i <= steps; ++i) {
-    const double t = T * i / steps;
-    const Eigen::Vector3d p = apex_ + sample(tr, t).p;
-    for (int k = 0; k < active; ++k) {
-      if (base_[k].kind() != ForbiddenPyramid::Kind::kPyramid) continue;
-      const Eigen::Vector3d q = p - vobs_[k] * t;  // the box moved on by v_obs t
-      if ((q.array() > lo_[k].array()).all() && (q.array() < hi_[k].array()).all()) return t;
+  path_.resize(static_cast<std::size_t>(steps));
+  double reach = 0;  // farthest sample from p̂_n
+  for (int i = 0; i < steps; ++i) {
+    path_[i] = sample(tr, T * (i + 1) / steps).p;
+    reach = std::max(reach, path_[i].norm());
+  }
+  double first = kClear;
+  for (int k = 0; k < active; ++k) {
+    if (base_[k].kind() != ForbiddenPyramid::Kind::kPyramid) continue;
+    // Out of reach: the box, moving at most |v_obs| T, cannot meet the path.
+    if (dist_[order_[k]] > reach + vobs_[k].norm() * T) continue;
+    for (int i = 0; i < steps; ++i) {
+      const double t = T * (i + 1) / steps;
+      if (!(t < first)) break;
+      const Eigen::Vector3d q = apex_ + path_[i] - vobs_[k] * t;  // the box moved on by v_obs t
+      if ((q.array() > lo_[k].array()).all() && (q.array() < hi_[k].array()).all()) {
+        first = t;
+        break;
+      }
     }
   }
-  return kClear;
+  return first;
 }
 
 bool VelocityPlanner::in_band(const MotionPrimitive& tr, const Eigen::Vector3d& v) const {
@@ -221,7 +234,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
       latest_t = tc;
       latest = &cands_[c];
     }
-    ++transition_rejected_;
+    if (++transition_rejected_ >= params_.transition_check_max) break;  // bounded work
   }
   const Candidate* first_in_band = latest;
   sel.transition_clear = best != nullptr;

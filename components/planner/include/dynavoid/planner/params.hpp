@@ -76,6 +76,7 @@ struct PlannerParams {
   /// test straight relative rays from p̂_n and from p̂_n + d_uav only.
   bool transition_check = true;
   double transition_check_dt = 0.04;   ///< s, sampling step of that check
+  int transition_check_max = 24;       ///< candidates passed over at most, then the latest contact
   double z_max = 1e9;                  ///< m, highest altitude a proposal may aim at (extension)
   /// The paper's v_rel is the CURRENT relative velocity v_n - v_obs (section 4.2, Fig. 7):
   /// also project v̂_n - v_obs onto the pyramid sides, not only v'_des - v_obs.

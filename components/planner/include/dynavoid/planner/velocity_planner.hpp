@@ -149,6 +149,7 @@ class VelocityPlanner {
   std::vector<Candidate> cands_;
   std::vector<int> order_cands_;  // candidate indices in selection order
   int transition_rejected_ = 0;   // of the last select()
+  mutable std::vector<Eigen::Vector3d> path_;  // transition samples (transition_contact)
 };
 
 }  // namespace dynavoid::planner
