@@ -18,6 +18,12 @@ if(TARGET dynavoid_sim_core AND TARGET dynavoid_bridge_core AND TARGET dynavoid_
   target_link_libraries(planner_sim_loop PRIVATE dynavoid_planner_core dynavoid_sim_core
                         dynavoid_bridge_core dynavoid_evaluator_core yaml-cpp)
   target_compile_definitions(planner_sim_loop PRIVATE DYNAVOID_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  # --pipeline: the camera, egomotion and perception cores in the loop instead of the oracle.
+  if(TARGET dynavoid_camera_core AND TARGET dynavoid_egomotion_core AND TARGET dynavoid_perception_core)
+    target_link_libraries(planner_sim_loop PRIVATE dynavoid_camera_core dynavoid_egomotion_core
+                          dynavoid_perception_core)
+    target_compile_definitions(planner_sim_loop PRIVATE DYNAVOID_SIM_LOOP_PIPELINE=1)
+  endif()
   dynavoid_warnings(planner_sim_loop)
 endif()
 if(TARGET planner_sim_loop)

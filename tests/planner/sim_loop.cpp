@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,6 +37,14 @@
 #include "dynavoid/sim/scenario.hpp"
 #include "dynavoid/sim/simulator.hpp"
 #include "dynavoid/sim/world.hpp"
+#if DYNAVOID_SIM_LOOP_PIPELINE
+#include "dynavoid/camera/frame_processor.hpp"
+#include "dynavoid/camera/params.hpp"
+#include "dynavoid/egomotion/egomotion.hpp"
+#include "dynavoid/egomotion/params.hpp"
+#include "dynavoid/perception/params.hpp"
+#include "dynavoid/perception/perception.hpp"
+#endif
 
 using namespace dynavoid;
 
@@ -119,6 +128,7 @@ struct Options {
   std::string scenario, config_dir = DYNAVOID_CONFIG_DIR;
   std::map<std::string, std::vector<std::string>> sets;  // component -> key=value
   bool trace = false;
+  bool pipeline = false;  // camera + egomotion + perception cores instead of the oracle
   std::string log;  // CSV of every planning step
 };
 
@@ -146,6 +156,12 @@ int main(int argc, char** argv) {
       opt.log = argv[++i];
     } else if (a == "--trace") {
       opt.trace = true;
+    } else if (a == "--pipeline") {
+#if DYNAVOID_SIM_LOOP_PIPELINE
+      opt.pipeline = true;
+#else
+      return usage("--pipeline: built without the camera, egomotion and perception cores");
+#endif
     } else if (!a.empty() && a[0] != '-' && opt.scenario.empty()) {
       opt.scenario = a;
     } else {
@@ -154,10 +170,17 @@ int main(int argc, char** argv) {
   }
   if (opt.scenario.empty()) return usage("no scenario");
   for (const auto& [c, v] : opt.sets)
-    if (c != "sim" && c != "bridge" && c != "planner" && c != "scenario")
-      return usage(("--set component must be sim, bridge, planner or scenario: " + c).c_str());
+    if (c != "sim" && c != "bridge" && c != "planner" && c != "scenario" &&
+        !(opt.pipeline && (c == "camera" || c == "egomotion" || c == "perception")))
+      return usage(("--set component must be sim, bridge, planner or scenario (with --pipeline "
+                    "also camera, egomotion, perception): " + c).c_str());
 
   sim::Scenario scenario;
+#if DYNAVOID_SIM_LOOP_PIPELINE
+  camera::CameraParams cam_params;
+  egomotion::EgomotionParams ego_params;
+  perception::PerceptionParams perc_params;
+#endif
   sim::SimParams sim_params;
   bridge::BridgeParams bridge_params;
   planner::SessionParams planner_params;
@@ -194,12 +217,53 @@ int main(int argc, char** argv) {
       planner_params.core.r_uav = scenario.vehicle_radius;
       if (auto v = planner_params.validate()) throw runtime::ConfigError(f, v->key, v->reason);
     }
+#if DYNAVOID_SIM_LOOP_PIPELINE
+    if (opt.pipeline) {  // the cores' keys, as the nodes read them (bench_perception_scene)
+      {
+        const std::string f = opt.config_dir + "/camera.yaml";
+        runtime::ParamReader r(load("camera", f), f);
+        camera::read(r, cam_params);
+        cam_params.max_distance = scenario.camera.max_range;  // as dynavoid-run passes it
+      }
+      {
+        const std::string f = opt.config_dir + "/egomotion.yaml";
+        runtime::ParamReader r(load("egomotion", f), f);
+        egomotion::read(r, ego_params);
+        ego_params.mount.xyz = {scenario.camera.mount_xyz[0], scenario.camera.mount_xyz[1],
+                                scenario.camera.mount_xyz[2]};
+        ego_params.mount.rpy_deg = {scenario.camera.mount_rpy_deg[0], scenario.camera.mount_rpy_deg[1],
+                                    scenario.camera.mount_rpy_deg[2]};
+      }
+      {
+        const std::string f = opt.config_dir + "/perception.yaml";
+        runtime::ParamReader r(load("perception", f), f);
+        perception::read(r, perc_params);
+        runtime::throw_if_invalid(perc_params.validate(), f);
+      }
+    }
+#endif
   } catch (const runtime::ConfigError& e) {
     std::fprintf(stderr, "planner_sim_loop: %s\n", e.what());
     return 2;
   }
   sim::Simulator simulator(scenario, sim_params);
-  simulator.set_render_enabled(false);
+  simulator.set_render_enabled(opt.pipeline);
+#if DYNAVOID_SIM_LOOP_PIPELINE
+  // --pipeline: the frames go through the camera, egomotion and perception cores (no
+  // processing latency: the nodes take 2-4 ms end to end, DESIGN 3).
+  std::optional<camera::FrameProcessor> cam;
+  std::optional<egomotion::Egomotion> ego;
+  std::optional<perception::Perception> perc;
+  if (opt.pipeline) {
+    cam.emplace(cam_params);
+    ego.emplace(ego_params);
+    perc.emplace(perc_params);
+  }
+  camera::DepthFrame depth_frame;
+  Cloud camera_cloud;
+  egomotion::WorldCloud world_cloud;
+#endif
+  long clouds_used = 0, clouds_dropped = 0;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
   std::vector<Eigen::Vector3d> mission;
@@ -285,6 +349,9 @@ int main(int argc, char** argv) {
       if (r.ok()) {
         new_state = r.state;
         session.on_state(r.state);
+#if DYNAVOID_SIM_LOOP_PIPELINE
+        if (ego) ego->add_state(r.state);
+#endif
       }
     }
     if (out.frame) {
@@ -303,8 +370,28 @@ int main(int argc, char** argv) {
         }
         known_since.swap(still);
       }
-      session.on_obstacles(simulator.oracle());
-      plan(now);
+      if (!opt.pipeline) {
+        session.on_obstacles(simulator.oracle());
+        plan(now);
+      }
+#if DYNAVOID_SIM_LOOP_PIPELINE
+      if (opt.pipeline) {
+        const auto& f = simulator.frame();
+        depth_frame.stamp = f.stamp;
+        depth_frame.intrinsics = f.intrinsics;
+        depth_frame.depth = f.depth_mm;
+        depth_frame.color = f.rgb;
+        depth_frame.color_encoding = camera::ColorEncoding::kRgb8;
+        if (cam->process(depth_frame.view(), camera_cloud) == camera::FrameStatus::kOk &&
+            ego->process(camera_cloud, world_cloud) == egomotion::EgoStatus::kOk) {
+          session.on_obstacles(perc->process(world_cloud.cloud, world_cloud.camera_pose, f.intrinsics));
+          plan(now);
+          ++clouds_used;
+        } else {
+          ++clouds_dropped;
+        }
+      }
+#endif
     }
     if (now >= next_timer) {
       next_timer = now + 1.0 / planner_params.rate_hz;
@@ -381,12 +468,14 @@ int main(int argc, char** argv) {
   const bool completed = judged >= n_wp;
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
-              "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f\n",
+              "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
+              "pipeline=%d clouds_used=%ld clouds_dropped=%ld\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(unsafe), static_cast<unsigned long long>(no_safe),
               static_cast<unsigned long long>(fallbacks), track_sum / std::max(1L, track_n), track_max,
-              track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n));
+              track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n),
+              opt.pipeline ? 1 : 0, clouds_used, clouds_dropped);
   return completed && simulator.collisions().empty() ? 0 : 1;
 }
