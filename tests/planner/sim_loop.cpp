@@ -264,6 +264,8 @@ int main(int argc, char** argv) {
   egomotion::WorldCloud world_cloud;
 #endif
   long clouds_used = 0, clouds_dropped = 0;
+  double vel_ratio_sum = 0, vel_err_sum = 0;  // --pipeline: reported dynamic vs truth
+  long vel_n = 0;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
   std::vector<Eigen::Vector3d> mission;
@@ -384,7 +386,24 @@ int main(int argc, char** argv) {
         depth_frame.color_encoding = camera::ColorEncoding::kRgb8;
         if (cam->process(depth_frame.view(), camera_cloud) == camera::FrameStatus::kOk &&
             ego->process(camera_cloud, world_cloud) == egomotion::EgoStatus::kOk) {
-          session.on_obstacles(perc->process(world_cloud.cloud, world_cloud.camera_pose, f.intrinsics));
+          const ObstacleSet& set = perc->process(world_cloud.cloud, world_cloud.camera_pose, f.intrinsics);
+          // Velocity of the reported dynamic obstacles against the nearest moving truth
+          // (within 0.5 m horizontally): along-track ratio and error magnitude.
+          for (const auto& o : set.obstacles) {
+            if (o.cls != ObstacleClass::kDynamic) continue;
+            const sim::ObstacleTruth* best = nullptr;
+            double bd = 0.5;
+            for (const auto& g : simulator.ground_truth().obstacles) {
+              const double d = (g.centroid - o.position).head<2>().norm();
+              if (g.dynamic && d < bd) bd = d, best = &g;
+            }
+            if (!best || best->velocity.head<2>().norm() < 0.5) continue;
+            const Eigen::Vector2d vt = best->velocity.head<2>(), ve = o.velocity.head<2>();
+            vel_ratio_sum += ve.dot(vt) / vt.squaredNorm();
+            vel_err_sum += (ve - vt).norm();
+            ++vel_n;
+          }
+          session.on_obstacles(set);
           plan(now);
           ++clouds_used;
         } else {
@@ -449,6 +468,22 @@ int main(int argc, char** argv) {
         B = {sp.motion.to[0], sp.motion.to[1]};
       }
       std::printf("collision ends=(%.2f,%.2f)-(%.2f,%.2f) ", A.x(), A.y(), B.x(), B.y());
+#if DYNAVOID_SIM_LOOP_PIPELINE
+      if (perc) {  // what perception last reported nearest the crosser
+        const Eigen::Vector3d c_true = truth.p + rel;
+        const Obstacle* near = nullptr;
+        double dn = 1e9;
+        for (const auto& o : perc->obstacles().obstacles) {
+          const double d = (o.position - c_true).head<2>().norm();
+          if (d < dn) dn = d, near = &o;
+        }
+        if (near)
+          std::printf("reported=(d %.2f cls %d map %d v %.2f,%.2f) ", dn, static_cast<int>(near->cls),
+                      near->from_static_map ? 1 : 0, near->velocity.x(), near->velocity.y());
+        else
+          std::printf("reported=none ");
+      }
+#endif
       if (ks != known_since.end() && first_sight.count(c.obstacle_id)) {
         const auto& f = first_sight[c.obstacle_id];
         std::printf("first_sight=(range %.2f bearing %.0f speed %.2f) ", f[0], f[1], f[2]);
@@ -469,13 +504,14 @@ int main(int argc, char** argv) {
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
-              "pipeline=%d clouds_used=%ld clouds_dropped=%ld\n",
+              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(unsafe), static_cast<unsigned long long>(no_safe),
               static_cast<unsigned long long>(fallbacks), track_sum / std::max(1L, track_n), track_max,
               track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n),
-              opt.pipeline ? 1 : 0, clouds_used, clouds_dropped);
+              opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, vel_n ? vel_ratio_sum / vel_n : NAN,
+              vel_n ? vel_err_sum / vel_n : NAN);
   return completed && simulator.collisions().empty() ? 0 : 1;
 }
