@@ -33,6 +33,12 @@ if(TARGET planner_sim_loop)
              COMMAND planner_sim_loop ${PROJECT_SOURCE_DIR}/config/scenarios/${scen}.yaml)
     set_tests_properties(PlannerSimLoop.${scen} PROPERTIES TIMEOUT 120)
   endforeach()
+  # The same through the camera, egomotion and perception cores (--pipeline).
+  if(TARGET dynavoid_perception_core)
+    add_test(NAME PlannerSimLoop.smoke_pipeline
+             COMMAND planner_sim_loop ${PROJECT_SOURCE_DIR}/config/scenarios/smoke.yaml --pipeline)
+    set_tests_properties(PlannerSimLoop.smoke_pipeline PROPERTIES TIMEOUT 120)
+  endif()
   # A bad value exits 2 naming the key.
   add_test(NAME PlannerSimLoop.bad_config
            COMMAND sh -c "out=$($<TARGET_FILE:planner_sim_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/smoke.yaml --set planner.v_max=-1 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'planner.yaml:v_max'")

@@ -4,15 +4,23 @@
 // dynavoid_bridge_core (odometry -> VehicleState, OffboardStateMachine with auto_arm,
 // setpoint sampling at now + t_ct) and planner::Session (the dynavoid-planner node's
 // logic). Message passing is immediate; rates are the configured ones (oracle at the
-// camera rate, odometry, bridge ticks, planner timer). Obstacles always come from the
-// oracle, whatever the scenario's `perception` says. Used to sweep planner parameters
-// in seconds instead of minutes; `dynavoid-run` remains the measurement of record.
+// camera rate, odometry, bridge ticks, planner timer). Obstacles come from the oracle,
+// whatever the scenario's `perception` says, or with --pipeline from the camera,
+// egomotion and perception cores fed with the rendered frames and the bridge's states
+// (no processing latency; the summary then also gives the reported dynamic velocities
+// against the truth: mean along-track ratio, error mean and median, and the same within
+// 4 m of the vehicle). Used to sweep parameters in seconds (oracle, 0.5 s a crossing-20
+// world) or minutes (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
+// t_pl is the measured step time, so runs of one seed differ slightly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
+//                    [--pipeline] [--log FILE.csv]
 //
-// C is sim, bridge, planner or scenario (as dynavoid-run --set). Prints one summary line
-// (key=value) and, with --trace, one line per collision with the planner's view.
+// C is sim, bridge, planner or scenario (as dynavoid-run --set; with --pipeline also
+// camera, egomotion, perception). Prints one summary line (key=value) and, with --trace,
+// one line per collision with the planner's view (and perception's, with --pipeline).
 // Exit 0: the mission completed without collision; 1: otherwise; 2: bad input.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -266,6 +274,8 @@ int main(int argc, char** argv) {
   long clouds_used = 0, clouds_dropped = 0;
   double vel_ratio_sum = 0, vel_err_sum = 0;  // --pipeline: reported dynamic vs truth
   long vel_n = 0;
+  std::vector<double> vel_errs, near_errs, near_ratios;
+  double near_ratio_sum = 0;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
   std::vector<Eigen::Vector3d> mission;
@@ -401,7 +411,14 @@ int main(int argc, char** argv) {
             const Eigen::Vector2d vt = best->velocity.head<2>(), ve = o.velocity.head<2>();
             vel_ratio_sum += ve.dot(vt) / vt.squaredNorm();
             vel_err_sum += (ve - vt).norm();
+            vel_errs.push_back((ve - vt).norm());
             ++vel_n;
+            // Near the vehicle (within 4 m), where the planner acts on it.
+            if ((best->centroid - simulator.true_state().p).head<2>().norm() < 4.0) {
+              near_ratio_sum += ve.dot(vt) / vt.squaredNorm();
+              near_ratios.push_back(ve.dot(vt) / vt.squaredNorm());
+              near_errs.push_back((ve - vt).norm());
+            }
           }
           session.on_obstacles(set);
           plan(now);
@@ -501,10 +518,25 @@ int main(int argc, char** argv) {
   if (log) std::fclose(log);
   const auto fs = flight.compute(t_first, reached.empty() ? std::nullopt : std::optional<TimeS>(reached.back().t), reached);
   const bool completed = judged >= n_wp;
+  double vel_err_p50 = NAN;
+  if (!vel_errs.empty()) {
+    std::nth_element(vel_errs.begin(), vel_errs.begin() + vel_errs.size() / 2, vel_errs.end());
+    vel_err_p50 = vel_errs[vel_errs.size() / 2];
+  }
+  double near_p50 = NAN;
+  if (!near_errs.empty()) {
+    std::nth_element(near_errs.begin(), near_errs.begin() + near_errs.size() / 2, near_errs.end());
+    near_p50 = near_errs[near_errs.size() / 2];
+  }
+  double near_ratio_p50 = NAN;
+  if (!near_ratios.empty()) {
+    std::nth_element(near_ratios.begin(), near_ratios.begin() + near_ratios.size() / 2, near_ratios.end());
+    near_ratio_p50 = near_ratios[near_ratios.size() / 2];
+  }
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
-              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f\n",
+              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
@@ -512,6 +544,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(fallbacks), track_sum / std::max(1L, track_n), track_max,
               track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n),
               opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, vel_n ? vel_ratio_sum / vel_n : NAN,
-              vel_n ? vel_err_sum / vel_n : NAN);
+              vel_n ? vel_err_sum / vel_n : NAN, vel_err_p50,
+              near_errs.empty() ? NAN : near_ratio_sum / static_cast<double>(near_errs.size()), near_ratio_p50,
+              near_p50);
   return completed && simulator.collisions().empty() ? 0 : 1;
 }
