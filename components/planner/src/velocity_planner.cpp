@@ -214,7 +214,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
     return a < b;
   });
   // With transition_check, the first whose transition is also clear; when none is,
-  // v'_des if no pyramid forbids it, else the first in the band (the paper's choice).
+  // v'_des if no pyramid forbids it, else the one whose first contact comes latest.
   const Candidate* best = nullptr;
   const Candidate* latest = nullptr;  // in the band, latest first contact of its transition
   double latest_t = -1;
@@ -236,7 +236,6 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
     }
     if (++transition_rejected_ >= params_.transition_check_max) break;  // bounded work
   }
-  const Candidate* first_in_band = latest;
   sel.transition_clear = best != nullptr;
   if (!best && prime_safe) {
     sel.found = true;
@@ -244,7 +243,7 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
     sel.active = n;
     return sel;
   }
-  if (!best) best = first_in_band;
+  if (!best) best = latest;
   if (best) {
     sel.found = true;
     sel.v = best->v;

@@ -79,6 +79,11 @@ struct VelocityPlanResult {
 ///     both from the ORIGINAL positions (fixed-point iteration, not accumulated); if
 ///     v_des violates a shifted pyramid, re-select (step 4 with v'_des and the current
 ///     v_des as references) and repeat, up to max_lag_iterations.
+///  6. Extension (transition_check): in steps 3-4 a velocity is taken only when its
+///     transition (the closed form of step 5) also stays out of the kept inflated
+///     boxes moved on at their velocities; when no candidate's does (at most
+///     transition_check_max passed over), v'_des if no pyramid forbids it, else the
+///     candidate whose first contact comes latest.
 /// Allocation: buffers are members, reserved once and reused.
 class VelocityPlanner {
  public:
