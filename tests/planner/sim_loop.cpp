@@ -8,9 +8,10 @@
 // whatever the scenario's `perception` says, or with --pipeline from the camera,
 // egomotion and perception cores fed with the rendered frames and the bridge's states
 // (no processing latency; the summary then also gives the reported dynamic velocities
-// against the truth: mean along-track ratio, error mean and median, and the same within
-// 4 m of the vehicle). Used to sweep parameters in seconds (oracle, 0.5 s a crossing-20
-// world) or minutes (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
+// against the truth: mean along-track ratio, error mean and median, the same within
+// 4 m of the vehicle, and the median ratio of the raw velocity observations). Used to
+// sweep parameters in seconds (oracle, 0.5 s a crossing-20 world) or minutes
+// (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
 // t_pl is the measured step time, so runs of one seed differ slightly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
@@ -274,7 +275,7 @@ int main(int argc, char** argv) {
   long clouds_used = 0, clouds_dropped = 0;
   double vel_ratio_sum = 0, vel_err_sum = 0;  // --pipeline: reported dynamic vs truth
   long vel_n = 0;
-  std::vector<double> vel_errs, near_errs, near_ratios;
+  std::vector<double> vel_errs, near_errs, near_ratios, obs_ratios;
   double near_ratio_sum = 0;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
@@ -420,6 +421,19 @@ int main(int argc, char** argv) {
               near_errs.push_back((ve - vt).norm());
             }
           }
+          // The raw velocity observations (track-point displacement over d_t) the same way.
+          for (const auto& tr : perc->tracker().tracks()) {
+            if (!tr.has_velocity_obs) continue;
+            const sim::ObstacleTruth* best = nullptr;
+            double bd = 0.5;
+            for (const auto& g : simulator.ground_truth().obstacles) {
+              const double d = (g.centroid - tr.position).head<2>().norm();
+              if (g.dynamic && d < bd) bd = d, best = &g;
+            }
+            if (!best || best->velocity.head<2>().norm() < 0.5) continue;
+            const Eigen::Vector2d vt = best->velocity.head<2>();
+            obs_ratios.push_back(tr.velocity_obs.head<2>().dot(vt) / vt.squaredNorm());
+          }
           session.on_obstacles(set);
           plan(now);
           ++clouds_used;
@@ -528,6 +542,11 @@ int main(int argc, char** argv) {
     std::nth_element(near_errs.begin(), near_errs.begin() + near_errs.size() / 2, near_errs.end());
     near_p50 = near_errs[near_errs.size() / 2];
   }
+  double obs_ratio_p50 = NAN;
+  if (!obs_ratios.empty()) {
+    std::nth_element(obs_ratios.begin(), obs_ratios.begin() + obs_ratios.size() / 2, obs_ratios.end());
+    obs_ratio_p50 = obs_ratios[obs_ratios.size() / 2];
+  }
   double near_ratio_p50 = NAN;
   if (!near_ratios.empty()) {
     std::nth_element(near_ratios.begin(), near_ratios.begin() + near_ratios.size() / 2, near_ratios.end());
@@ -536,7 +555,7 @@ int main(int argc, char** argv) {
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
-              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f\n",
+              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f obs_along_ratio_p50=%.3f\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
@@ -546,6 +565,6 @@ int main(int argc, char** argv) {
               opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, vel_n ? vel_ratio_sum / vel_n : NAN,
               vel_n ? vel_err_sum / vel_n : NAN, vel_err_p50,
               near_errs.empty() ? NAN : near_ratio_sum / static_cast<double>(near_errs.size()), near_ratio_p50,
-              near_p50);
+              near_p50, obs_ratio_p50);
   return completed && simulator.collisions().empty() ? 0 : 1;
 }
