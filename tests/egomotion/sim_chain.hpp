@@ -22,6 +22,16 @@
 
 namespace dynavoid::testing {
 
+/// The sim's rendered frame as the camera core takes it (what the camera node receives
+/// on camera/rgbd): the buffers are copied into `out`, which keeps its capacity.
+inline void to_depth_frame(const sim::RgbdFrame& f, camera::DepthFrame& out) {
+  out.stamp = f.stamp;
+  out.intrinsics = f.intrinsics;
+  out.depth = f.depth_mm;
+  out.color = f.rgb;
+  out.color_encoding = camera::ColorEncoding::kRgb8;
+}
+
 struct SimChainOptions {
   double camera_latency_s = 0.0;  ///< sim time between a frame's stamp and its processing
   double state_period_s = 0.01;   ///< vehicle state rate fed to egomotion (100 Hz)
@@ -69,11 +79,7 @@ class SimChain {
         // A new frame was rendered in this step: hold it for the camera latency
         // (a frame still held is replaced, i.e. dropped, as a KEEP_LAST 1 reader would).
         const auto& f = sim_.frame();
-        held_.stamp = f.stamp;
-        held_.intrinsics = f.intrinsics;
-        held_.depth = f.depth_mm;
-        held_.color = f.rgb;
-        held_.color_encoding = camera::ColorEncoding::kRgb8;
+        to_depth_frame(f, held_);
         held_truth_ = sim_.ground_truth();
         held_pose_ = f.T_world_camera;
         holding_ = true;

@@ -47,6 +47,7 @@
 #include "dynavoid/sim/simulator.hpp"
 #include "dynavoid/sim/world.hpp"
 #if DYNAVOID_SIM_LOOP_PIPELINE
+#include "../egomotion/sim_chain.hpp"
 #include "dynavoid/camera/frame_processor.hpp"
 #include "dynavoid/camera/params.hpp"
 #include "dynavoid/egomotion/egomotion.hpp"
@@ -58,6 +59,17 @@
 using namespace dynavoid;
 
 namespace {
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? NAN : s / static_cast<double>(v.size());
+}
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
 
 // The sim's and the bridge's PX4 mirrors are separate structs with the same fields.
 bridge::Px4Odometry to_bridge(const sim::px4::VehicleOdometry& o) {
@@ -273,10 +285,9 @@ int main(int argc, char** argv) {
   egomotion::WorldCloud world_cloud;
 #endif
   long clouds_used = 0, clouds_dropped = 0;
-  double vel_ratio_sum = 0, vel_err_sum = 0;  // --pipeline: reported dynamic vs truth
-  long vel_n = 0;
-  std::vector<double> vel_errs, near_errs, near_ratios, obs_ratios;
-  double near_ratio_sum = 0;
+  // --pipeline: reported dynamic velocities against the truth (along-track ratios and
+  // errors; also within 4 m of the vehicle) and the raw observations' ratios.
+  std::vector<double> vel_ratios, vel_errs, near_ratios, near_errs, obs_ratios;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
   std::vector<Eigen::Vector3d> mission;
@@ -390,50 +401,43 @@ int main(int argc, char** argv) {
 #if DYNAVOID_SIM_LOOP_PIPELINE
       if (opt.pipeline) {
         const auto& f = simulator.frame();
-        depth_frame.stamp = f.stamp;
-        depth_frame.intrinsics = f.intrinsics;
-        depth_frame.depth = f.depth_mm;
-        depth_frame.color = f.rgb;
-        depth_frame.color_encoding = camera::ColorEncoding::kRgb8;
+        testing::to_depth_frame(f, depth_frame);
         if (cam->process(depth_frame.view(), camera_cloud) == camera::FrameStatus::kOk &&
             ego->process(camera_cloud, world_cloud) == egomotion::EgoStatus::kOk) {
           const ObstacleSet& set = perc->process(world_cloud.cloud, world_cloud.camera_pose, f.intrinsics);
-          // Velocity of the reported dynamic obstacles against the nearest moving truth
-          // (within 0.5 m horizontally): along-track ratio and error magnitude.
-          for (const auto& o : set.obstacles) {
+          // Velocities against the nearest moving truth within 0.5 m horizontally (at
+          // least 0.5 m/s): the along-track ratio v . v_true / |v_true|^2 and the error.
+          auto mover_near = [&](const Eigen::Vector3d& p) -> const sim::ObstacleTruth* {
+            const sim::ObstacleTruth* best = nullptr;
+            double bd = 0.5;
+            for (const auto& g : simulator.ground_truth().obstacles) {
+              const double d = (g.centroid - p).head<2>().norm();
+              if (g.dynamic && d < bd) bd = d, best = &g;
+            }
+            return best && best->velocity.head<2>().norm() >= 0.5 ? best : nullptr;
+          };
+          auto along = [](const Eigen::Vector3d& v, const sim::ObstacleTruth& g) {
+            const Eigen::Vector2d vt = g.velocity.head<2>();
+            return v.head<2>().dot(vt) / vt.squaredNorm();
+          };
+          for (const auto& o : set.obstacles) {  // reported dynamic obstacles
             if (o.cls != ObstacleClass::kDynamic) continue;
-            const sim::ObstacleTruth* best = nullptr;
-            double bd = 0.5;
-            for (const auto& g : simulator.ground_truth().obstacles) {
-              const double d = (g.centroid - o.position).head<2>().norm();
-              if (g.dynamic && d < bd) bd = d, best = &g;
-            }
-            if (!best || best->velocity.head<2>().norm() < 0.5) continue;
-            const Eigen::Vector2d vt = best->velocity.head<2>(), ve = o.velocity.head<2>();
-            vel_ratio_sum += ve.dot(vt) / vt.squaredNorm();
-            vel_err_sum += (ve - vt).norm();
-            vel_errs.push_back((ve - vt).norm());
-            ++vel_n;
+            const sim::ObstacleTruth* g = mover_near(o.position);
+            if (!g) continue;
+            const double err = (o.velocity - g->velocity).head<2>().norm();
+            vel_ratios.push_back(along(o.velocity, *g));
+            vel_errs.push_back(err);
             // Near the vehicle (within 4 m), where the planner acts on it.
-            if ((best->centroid - simulator.true_state().p).head<2>().norm() < 4.0) {
-              near_ratio_sum += ve.dot(vt) / vt.squaredNorm();
-              near_ratios.push_back(ve.dot(vt) / vt.squaredNorm());
-              near_errs.push_back((ve - vt).norm());
+            if ((g->centroid - simulator.true_state().p).head<2>().norm() < 4.0) {
+              near_ratios.push_back(vel_ratios.back());
+              near_errs.push_back(err);
             }
           }
-          // The raw velocity observations (track-point displacement over d_t) the same way.
-          for (const auto& tr : perc->tracker().tracks()) {
-            if (!tr.has_velocity_obs) continue;
-            const sim::ObstacleTruth* best = nullptr;
-            double bd = 0.5;
-            for (const auto& g : simulator.ground_truth().obstacles) {
-              const double d = (g.centroid - tr.position).head<2>().norm();
-              if (g.dynamic && d < bd) bd = d, best = &g;
-            }
-            if (!best || best->velocity.head<2>().norm() < 0.5) continue;
-            const Eigen::Vector2d vt = best->velocity.head<2>();
-            obs_ratios.push_back(tr.velocity_obs.head<2>().dot(vt) / vt.squaredNorm());
-          }
+          // The raw velocity observations (track-point displacement over d_t).
+          for (const auto& tr : perc->tracker().tracks())
+            if (tr.has_velocity_obs)
+              if (const sim::ObstacleTruth* g = mover_near(tr.position))
+                obs_ratios.push_back(along(tr.velocity_obs, *g));
           session.on_obstacles(set);
           plan(now);
           ++clouds_used;
@@ -532,26 +536,6 @@ int main(int argc, char** argv) {
   if (log) std::fclose(log);
   const auto fs = flight.compute(t_first, reached.empty() ? std::nullopt : std::optional<TimeS>(reached.back().t), reached);
   const bool completed = judged >= n_wp;
-  double vel_err_p50 = NAN;
-  if (!vel_errs.empty()) {
-    std::nth_element(vel_errs.begin(), vel_errs.begin() + vel_errs.size() / 2, vel_errs.end());
-    vel_err_p50 = vel_errs[vel_errs.size() / 2];
-  }
-  double near_p50 = NAN;
-  if (!near_errs.empty()) {
-    std::nth_element(near_errs.begin(), near_errs.begin() + near_errs.size() / 2, near_errs.end());
-    near_p50 = near_errs[near_errs.size() / 2];
-  }
-  double obs_ratio_p50 = NAN;
-  if (!obs_ratios.empty()) {
-    std::nth_element(obs_ratios.begin(), obs_ratios.begin() + obs_ratios.size() / 2, obs_ratios.end());
-    obs_ratio_p50 = obs_ratios[obs_ratios.size() / 2];
-  }
-  double near_ratio_p50 = NAN;
-  if (!near_ratios.empty()) {
-    std::nth_element(near_ratios.begin(), near_ratios.begin() + near_ratios.size() / 2, near_ratios.end());
-    near_ratio_p50 = near_ratios[near_ratios.size() / 2];
-  }
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
@@ -562,9 +546,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(unsafe), static_cast<unsigned long long>(no_safe),
               static_cast<unsigned long long>(fallbacks), track_sum / std::max(1L, track_n), track_max,
               track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n),
-              opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, vel_n ? vel_ratio_sum / vel_n : NAN,
-              vel_n ? vel_err_sum / vel_n : NAN, vel_err_p50,
-              near_errs.empty() ? NAN : near_ratio_sum / static_cast<double>(near_errs.size()), near_ratio_p50,
-              near_p50, obs_ratio_p50);
+              opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, mean(vel_ratios), mean(vel_errs),
+              median(vel_errs), mean(near_ratios), median(near_ratios), median(near_errs),
+              median(obs_ratios));
   return completed && simulator.collisions().empty() ? 0 : 1;
 }

@@ -311,21 +311,22 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   }
   build_pyramids(base_, in.p_hat, 0.0);
 
-  // Line 2: collision check of v'_des (with transition_check, also of the way to it).
+  // Line 2: collision check of v'_des.
   const int first = first_violated(res.v_des_prime, n);
   for (int k = 0; k < n; ++k) res.violated += violates(k, res.v_des_prime) ? 1 : 0;
-  if (first == n && (!params_.transition_check ||
-                     transition_clear(transition(v_cur_, a_cur_, res.v_des_prime), n))) {
+  if (first == n && !params_.transition_check) {
     res.status = VelocityStatus::kFree;
     return res;
   }
   const int min_active = first == n ? n : first + 1;  // never drop the nearest threat
 
+  // With transition_check, select() takes v'_des at once when the way to it is clear
+  // too, and keeps it when no proposal's way is.
   Selection sel = select(res.v_des_prime, nullptr, min_active);
   res.candidates = static_cast<int>(cands_.size());
   res.transition_rejected = transition_rejected_;
   res.transition_clear = sel.transition_clear;
-  if (first == n && sel.found && sel.v == res.v_des_prime) {  // no proposal does better
+  if (first == n && sel.found && sel.v == res.v_des_prime) {
     res.status = VelocityStatus::kFree;
     return res;
   }
