@@ -46,6 +46,8 @@ occlusion_completion: 0.35 # observed position moved back along its ray by this 
                           # cluster's horizontal extent (hidden back); 0: the mean (paper)
 use_fov_overlap: true     # displacement only from points seen by both views (now and ~d_t ago)
 min_overlap_fraction: 0.5 # share of a cluster inside the FOV overlap for a velocity sample
+size_hold_time: 2.0       # s, a track reports the union of its clusters' boxes over this long (near
+                          # the vehicle the view clips a person to a torso); 0: the current cluster's box
 max_tracks: 128           # bound on live tracks; clusters beyond are reported untracked (id 0)
 kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px py pz vx vy vz]
   q_diag: [0.001, 0.001, 0.001, 0.002, 0.002, 0.0001]  # process noise per filter step, m^2, (m/s)^2;
@@ -54,6 +56,12 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   p0_diag: [0.01, 0.01, 0.01, 1.0, 1.0, 0.01]      # initial covariance of a new track
   maneuver_nis: 16.0      # velocity innovation gate (NIS, 3 dof) beyond which P is reset to p0; 0: off
   maneuver_min_window: 0.066  # s, after a manoeuvre: velocity from samples since it, this old at least
+  accel_input: true       # eq. 2's a_{t-1} from a quadratic fit of the track points (extension); false: 0 (paper)
+  accel_window: 0.5       # s, track-point samples of that fit (at least 5, spanning half of it)
+  accel_max: 4.0          # m/s^2, bound on the estimate
+  accel_min_snr: 2.0      # the along-track estimate is used when above this many of its standard deviations; 0: always
+  accel_max_camera_speed: 0.5  # m/s, only while the camera is slower (a moving camera's track points drift with
+                          # range and view, read as acceleration: crossing-20 at 2 m/s 0.32 against 0.26 m/s); 0: always
 feature:                  # normalisation of the feature vector (eq. 1) to 0-1
   max_points: 2000        # point count / max_points
   max_variance: 1.0       # m^2, position variance per axis / max_variance

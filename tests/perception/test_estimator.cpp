@@ -1,7 +1,8 @@
 // The estimator switches this project adds to the paper's method (issue 8), each
 // against hand-built clusters and with the switch off as the reference:
 // track point bearing, observed-position completion, count guard, second gate,
-// manoeuvre reset, dynamic release, seen-through coasting deletion.
+// manoeuvre reset, dynamic release, seen-through coasting deletion, eq. 2's
+// acceleration input, the extent hold.
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -37,6 +38,8 @@ PerceptionParams paper() {
   p.reid_max_feature_distance = 0;
   p.position_update_without_velocity = false;
   p.track_point_depth_fraction = 0;
+  p.kf.accel_input = false;
+  p.size_hold_time = 0;
   p.dynamic_confirm = 2;
   return p;
 }
@@ -587,4 +590,148 @@ TEST(PerceptionEstimator, UnconfirmedMoverReportsItsFilterVelocity) {
   const auto off = run(false);
   EXPECT_EQ(std::get<0>(off), -1);
   EXPECT_EQ(std::get<1>(off), dyn_on);
+}
+
+namespace {
+// A face 4 m ahead moving along +y at 2 m/s for 0.6 s, then turning round at
+// 3 m/s^2 (a shuttle-run turn: v = 2 - 3 (t - 0.6) down to -2 m/s).
+double turning_vy(double t) { return t < 0.6 ? 2.0 : std::max(-2.0, 2.0 - 3.0 * (t - 0.6)); }
+double turning_y(double t) {
+  if (t < 0.6) return -1.0 + 2.0 * t;
+  const double u = std::min(t - 0.6, 4.0 / 3.0);
+  return 0.2 + 2.0 * u - 1.5 * u * u + turning_vy(t) * (t - 0.6 - u);
+}
+
+struct TurnResult {
+  double mean_err = 0;      ///< mean |v_filter - v_true| over the turn (t in [0.9, 1.9] s)
+  double max_accel_x = 0;   ///< largest |a_x| fed to the prediction
+  double accel_y_mid = 0;   ///< a_y fed to the prediction at t = 1.2 s
+  double mean_vx = 0;       ///< mean |v_x| of the filter over the turn (the truth: 0)
+};
+
+// camera_speed: the camera flies along -x (away from the face) at this speed.
+TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0) {
+  PerceptionParams p = paper();
+  p.kf.accel_input = accel;
+  p.kf.maneuver_nis = 0;
+  Perception per(p);
+  TurnResult r;
+  int n = 0;
+  for (int k = 0; k <= 57; ++k) {
+    const double t = k * kFrame;
+    // swing: the face's depth swings by +-swing at 2 Hz (a walker's gait, across its way).
+    std::vector<PointRGB> pts;
+    add_front_face(pts, 4.0 + swing * std::sin(2 * M_PI * 2.0 * t), turning_y(t), 1.0, 0.25,
+                   0.25, 0.05, 200, 200, 40);
+    per.process(cloud_at(t, pts), camera_pose({-camera_speed * t, 0, 1}), intrinsics());
+    for (const auto& tr : per.tracker().tracks()) {
+      if (tr.cluster < 0) continue;
+      r.max_accel_x = std::max(r.max_accel_x, std::abs(tr.accel.x()));
+      if (k == 36) r.accel_y_mid = tr.accel.y();
+      if (t >= 0.9 && t <= 1.9) {
+        r.mean_err += std::abs(tr.kf.velocity().y() - turning_vy(t));
+        r.mean_vx += std::abs(tr.kf.velocity().x());
+        ++n;
+      }
+    }
+  }
+  r.mean_err /= std::max(n, 1);
+  r.mean_vx /= std::max(n, 1);
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionKalman, PredictionWithTheControlInputByHand) {
+  // GIVEN x = [0 0 0 1 0 0], P0 = I, Q = 0.01 I, a_{t-1} = (2, 0, -1), dt = 0.1
+  ConstantVelocityKf kf;
+  Vec6 x0;
+  x0 << 0, 0, 0, 1, 0, 0;
+  kf.init(x0, Mat6::Identity());
+  kf.predict(0.1, 0.01 * Mat6::Identity(), Eigen::Vector3d(2, 0, -1));
+  // THEN x^- = F x + B a (eq. 2, 7): p = 0.1 + 0.005 * 2, v = 1 + 0.1 * 2; z: -0.005, -0.1
+  EXPECT_NEAR(kf.x()(0), 0.11, 1e-12);
+  EXPECT_NEAR(kf.x()(3), 1.2, 1e-12);
+  EXPECT_NEAR(kf.x()(2), -0.005, 1e-12);
+  EXPECT_NEAR(kf.x()(5), -0.1, 1e-12);
+  EXPECT_NEAR(kf.x()(1), 0.0, 1e-12);
+  // and P^- does not depend on the input (eq. 3): as without it
+  EXPECT_NEAR(kf.P()(0, 0), 1.02, 1e-12);
+  EXPECT_NEAR(kf.P()(0, 3), 0.1, 1e-12);
+}
+
+TEST(PerceptionEstimator, AccelerationInputFollowsATurnaround) {
+  // GIVEN a face turning round at 3 m/s^2, seen by a hovering camera
+  const TurnResult off = run_turn(false);
+  const TurnResult on = run_turn(true);
+  // THEN the constant-velocity filter lags the turn (its observation is a difference
+  // over d_t, d_t / 2 old, and its gain is low), the acceleration input does not
+  EXPECT_GT(off.mean_err, 0.5);
+  EXPECT_LT(on.mean_err, 0.5 * off.mean_err);
+  EXPECT_LT(on.mean_err, 0.25);
+  // and the input is the turn's deceleration
+  EXPECT_NEAR(on.accel_y_mid, -3.0, 1.0);
+}
+
+TEST(PerceptionEstimator, AccelerationInputIgnoresASwingAcrossTheWayAndAMovingCamera) {
+  // GIVEN the turn with the face's depth swinging +-3 cm at 2 Hz (across its way)
+  const TurnResult swing_off = run_turn(false, 0.0, 0.03);
+  const TurnResult swing = run_turn(true, 0.0, 0.03);
+  // THEN only the part along the way travelled is fed: the turn is followed as
+  // without the swing, the swing's own acceleration (0.03 (4 pi)^2 = 4.7 m/s^2) is
+  // not, and its velocity across the way stays about what the filter alone gives
+  EXPECT_LT(swing.mean_err, 0.5 * swing_off.mean_err);
+  EXPECT_LT(swing.max_accel_x, 0.25 * 0.03 * std::pow(4 * M_PI, 2));
+  EXPECT_LT(swing.mean_vx, 1.5 * swing_off.mean_vx);
+  // GIVEN the turn seen from a camera receding at 1 m/s (above accel_max_camera_speed)
+  const TurnResult moving = run_turn(true, 1.0);
+  // THEN no input is fed (a = 0, the paper's filter)
+  EXPECT_EQ(moving.accel_y_mid, 0.0);
+  EXPECT_EQ(moving.max_accel_x, 0.0);
+}
+
+namespace {
+// A 0.5 m wide, 1.8 m tall face 3 m ahead, standing on the ground; from frame
+// `clip_from` on only its top 0.6 m is seen (a near camera's FOV clips the rest).
+Cloud person_face(int k, int clip_from) {
+  std::vector<PointRGB> pts;
+  if (k < clip_from)
+    add_front_face(pts, 3.0, 0.0, 0.9, 0.25, 0.9, 0.05, 90, 140, 200);
+  else
+    add_front_face(pts, 3.0, 0.0, 1.5, 0.25, 0.3, 0.05, 90, 140, 200);
+  return cloud_at(k * kFrame, pts);
+}
+double reported_height(const Perception& per) {
+  double h = 0;
+  for (const auto& o : per.obstacles().obstacles)
+    if (o.id != 0 && !o.from_static_map) h = std::max(h, o.aabb_max.z() - o.aabb_min.z());
+  return h;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, ExtentHoldKeepsAClippedObstaclesSize) {
+  for (double hold : {0.0, 1.0}) {
+    PerceptionParams p = paper();
+    p.size_hold_time = hold;
+    p.s_c = 1000;           // keep the track (no drop to the map)
+    p.max_count_change = 0;
+    Perception per(p);
+    double h_before = 0, h_clipped = 0, h_late = 0;
+    for (int k = 0; k < 90; ++k) {
+      per.process(person_face(k, 30), camera_pose({0, 0, 1}), intrinsics());
+      if (k == 29) h_before = reported_height(per);
+      if (k == 45) h_clipped = reported_height(per);  // 0.5 s into the clipping
+      if (k == 89) h_late = reported_height(per);     // 2 s into it
+    }
+    // THEN the box is the whole face before the clipping
+    EXPECT_NEAR(h_before, 1.8, 0.06) << hold;
+    if (hold == 0) {
+      // and without the hold it is what is seen now
+      EXPECT_NEAR(h_clipped, 0.6, 0.06);
+    } else {
+      // with it, the whole height is kept while the hold lasts, then forgotten
+      EXPECT_NEAR(h_clipped, 1.8, 0.06);
+      EXPECT_NEAR(h_late, 0.6, 0.06);
+    }
+    ASSERT_EQ(per.tracker().counters().created, 1u) << hold;
+  }
 }

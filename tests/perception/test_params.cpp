@@ -79,6 +79,12 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.occlusion_completion, d.occlusion_completion);
   EXPECT_EQ(p.kf.maneuver_nis, d.kf.maneuver_nis);
   EXPECT_EQ(p.kf.maneuver_min_window, d.kf.maneuver_min_window);
+  EXPECT_EQ(p.kf.accel_input, d.kf.accel_input);
+  EXPECT_EQ(p.kf.accel_window, d.kf.accel_window);
+  EXPECT_EQ(p.kf.accel_max, d.kf.accel_max);
+  EXPECT_EQ(p.kf.accel_min_snr, d.kf.accel_min_snr);
+  EXPECT_EQ(p.kf.accel_max_camera_speed, d.kf.accel_max_camera_speed);
+  EXPECT_EQ(p.size_hold_time, d.size_hold_time);
   EXPECT_EQ(p.use_feature_vector, d.use_feature_vector);
   EXPECT_EQ(p.use_track_point, d.use_track_point);
   EXPECT_EQ(p.use_fov_overlap, d.use_fov_overlap);

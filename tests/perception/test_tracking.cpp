@@ -42,6 +42,8 @@ PerceptionParams paper(bool map = false) {
   p.reid_max_feature_distance = 0;
   p.position_update_without_velocity = false;
   p.track_point_depth_fraction = 0;
+  p.kf.accel_input = false;
+  p.size_hold_time = 0;
   return p;
 }
 

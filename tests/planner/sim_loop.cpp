@@ -487,10 +487,13 @@ int main(int argc, char** argv) {
       const auto& c = simulator.collisions().back();
       const auto& P = session.planner().prepared_obstacles();
       Eigen::Vector3d rel = Eigen::Vector3d::Constant(NAN), vo = rel;
+      Eigen::Vector3d t_lo = Eigen::Vector3d::Zero(), t_hi = t_lo;
       for (const auto& o : simulator.ground_truth().obstacles)
         if (o.id == c.obstacle_id) {
           rel = o.centroid - truth.p;
           vo = o.velocity;
+          t_lo = o.aabb_min - o.centroid;
+          t_hi = o.aabb_max - o.centroid;
         }
       const auto ks = known_since.find(c.obstacle_id);
       const double known_for = ks == known_since.end() ? -1.0 : now - ks->second;
@@ -512,9 +515,15 @@ int main(int argc, char** argv) {
           const double d = (o.position - c_true).head<2>().norm();
           if (d < dn) dn = d, near = &o;
         }
-        if (near)
+        if (near) {
           std::printf("reported=(d %.2f cls %d map %d v %.2f,%.2f) ", dn, static_cast<int>(near->cls),
                       near->from_static_map ? 1 : 0, near->velocity.x(), near->velocity.y());
+          // Its box about the true centroid, beside the true box.
+          const Eigen::Vector3d lo = near->aabb_min - c_true, hi = near->aabb_max - c_true;
+          std::printf("box=(%.2f,%.2f,%.2f)-(%.2f,%.2f,%.2f) true_box=(%.2f,%.2f,%.2f)-(%.2f,%.2f,%.2f) ",
+                      lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z(), t_lo.x(), t_lo.y(), t_lo.z(),
+                      t_hi.x(), t_hi.y(), t_hi.z());
+        }
         else
           std::printf("reported=none ");
       }

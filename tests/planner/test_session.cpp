@@ -119,3 +119,28 @@ TEST(PlannerSession, RememberedObstacleStaysForMemoryThenGoes) {
   t.on_obstacles(set_of(1.1, {}));
   EXPECT_TRUE(t.obstacles().obstacles.empty());
 }
+
+TEST(PlannerSession, TplIsTheMeasuredStepTimeOrTheConfiguredConstant) {
+  // GIVEN two sessions, one with t_pl_fixed_s (eq. 9's t_pl as a constant)
+  for (double fixed : {-1.0, 0.005}) {
+    SessionParams p;
+    p.core.t_pl_fixed_s = fixed;
+    Session s(p);
+    s.set_mission({Vector3d(5, 0, 1.2)}, 1, 0.3);
+    s.on_state(state_at(Vector3d(0, 0, 1.2), 0.0));
+    s.on_obstacles(set_of(0.0, {crosser(1, Vector3d(3, 1, 1.2), Vector3d(0, -1, 0))}));
+    const auto first = s.plan(0.0);
+    ASSERT_TRUE(first.has_value());
+    s.on_state(state_at(Vector3d(0, 0, 1.2), 0.05));
+    const auto second = s.plan(0.05);
+    ASSERT_TRUE(second.has_value());
+    if (fixed < 0) {
+      // THEN without it the next step uses this step's measured time
+      EXPECT_EQ(second->result.t_pl, first->result.step_time_s);
+    } else {
+      // THEN with it every step uses the constant (runs repeat exactly)
+      EXPECT_EQ(first->result.t_pl, fixed);
+      EXPECT_EQ(second->result.t_pl, fixed);
+    }
+  }
+}

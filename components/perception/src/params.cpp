@@ -67,6 +67,11 @@ Validation PerceptionParams::validate() const {
       require_diag6("kf.p0_diag", kf.p0_diag, false),
       require_non_negative("kf.maneuver_nis", kf.maneuver_nis),
       require_positive("kf.maneuver_min_window", kf.maneuver_min_window),
+      require_positive("kf.accel_window", kf.accel_window),
+      require_non_negative("size_hold_time", size_hold_time),
+      require_non_negative("kf.accel_max", kf.accel_max),
+      require_non_negative("kf.accel_min_snr", kf.accel_min_snr),
+      require_non_negative("kf.accel_max_camera_speed", kf.accel_max_camera_speed),
       require_positive("feature.max_points", feature.max_points),
       require_positive("feature.max_variance", feature.max_variance),
       require_positive("feature.max_volume", feature.max_volume),
@@ -128,6 +133,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("use_fov_overlap", p.use_fov_overlap);
   r.get("min_overlap_fraction", p.min_overlap_fraction);
   r.get("max_tracks", p.max_tracks);
+  r.get("size_hold_time", p.size_hold_time);
   {
     auto c = r.child("kf");
     c.get("q_diag", p.kf.q_diag);
@@ -135,6 +141,11 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("p0_diag", p.kf.p0_diag);
     c.get("maneuver_nis", p.kf.maneuver_nis);
     c.get("maneuver_min_window", p.kf.maneuver_min_window);
+    c.get("accel_input", p.kf.accel_input);
+    c.get("accel_window", p.kf.accel_window);
+    c.get("accel_max", p.kf.accel_max);
+    c.get("accel_min_snr", p.kf.accel_min_snr);
+    c.get("accel_max_camera_speed", p.kf.accel_max_camera_speed);
     c.finish();
   }
   {

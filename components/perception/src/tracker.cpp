@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include <Eigen/Eigenvalues>
 
 namespace dynavoid::perception {
 
@@ -35,7 +38,8 @@ void Tracker::predict(TimeS t) {
   counters_.deleted_unmatched += before - tracks_.size();
   for (auto& tr : tracks_) {
     const double dt = t - tr.t_filter;
-    if (dt > 0) tr.kf.predict(dt, q_);  // eq. 2, 3
+    if (dt > 0) tr.kf.predict(dt, q_, tr.accel);  // eq. 2, 3
+    tr.accel.setZero();  // refitted at each velocity observation, else a = 0
     tr.t_filter = std::max(tr.t_filter, t);
     tr.cluster = -1;
     tr.has_velocity_obs = false;
@@ -87,6 +91,76 @@ void set_observation(Track& tr, const ClusterObservation& c, const Eigen::Vector
 }
 // True when the track point moved more than `travel` between the oldest kept
 // sample and the newest (dynamic_hold_travel; false when off or too few samples).
+// Adds the cluster just set by set_observation() to the track's extent hold at t.
+void hold_extent(Track& tr, TimeS t, double hold_time) {
+  if (hold_time <= 0) return;
+  const double w = hold_time / Track::kExtentBins;
+  const auto key = static_cast<std::int64_t>(std::floor(t / w));
+  auto& b = tr.extent[static_cast<std::size_t>(((key % Track::kExtentBins) + Track::kExtentBins) %
+                                               Track::kExtentBins)];
+  const Eigen::Vector2d lo = tr.aabb_min_offset.head<2>(), hi = tr.aabb_max_offset.head<2>();
+  const double z_lo = tr.position.z() + tr.aabb_min_offset.z();
+  const double z_hi = tr.position.z() + tr.aabb_max_offset.z();
+  if (b.key != key) {
+    b = {key, lo, hi, z_lo, z_hi};
+  } else {
+    b.lo = b.lo.cwiseMin(lo);
+    b.hi = b.hi.cwiseMax(hi);
+    b.z_lo = std::min(b.z_lo, z_lo);
+    b.z_hi = std::max(b.z_hi, z_hi);
+  }
+  tr.extent_key = key;
+}
+
+// Acceleration (m/s^2) from a least-squares fit p(tau) = c0 + c1 tau + a tau^2 / 2
+// of the samples no older than `window` and not before `since` (tau = sample time -
+// t), with the variance of each axis' estimate from the fit's residuals; nullopt
+// with fewer than 5 such samples or a span under window / 2.
+struct AccelFit {
+  Eigen::Vector3d a;
+  Eigen::Vector3d var;  ///< (m/s^2)^2 per axis
+  Eigen::Vector3d way;  ///< unit principal direction of the samples (the way travelled)
+};
+std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window, TimeS since,
+                                         bool use_track_point) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d rhs = Eigen::Matrix3d::Zero();  // column per axis
+  int n = 0;
+  double oldest = 0;
+  const auto used = [&](const TrackSample& s) {
+    return !(t - s.t > window + 1e-9 || s.t + 1e-9 < since);
+  };
+  const auto basis = [&](const TrackSample& s) {
+    const double tau = s.t - t;
+    return Eigen::Vector3d(1.0, tau, 0.5 * tau * tau);
+  };
+  const auto point = [&](const TrackSample& s) { return use_track_point ? s.track_point : s.mean; };
+  for (int i = 0; i < tr.hist_size; ++i) {
+    const TrackSample& s = tr.sample(i);
+    if (!used(s)) continue;
+    const Eigen::Vector3d b = basis(s);
+    m += b * b.transpose();
+    rhs += b * point(s).transpose();
+    ++n;
+    oldest = std::min(oldest, s.t - t);
+  }
+  if (n < 5 || -oldest < 0.5 * window) return std::nullopt;
+  const Eigen::Matrix3d m_inv = m.inverse();
+  const Eigen::Matrix3d c = m_inv * rhs;
+  Eigen::Vector3d rss = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d mean = rhs.row(0).transpose() / n;  // the basis' first element is 1
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < tr.hist_size; ++i) {
+    const TrackSample& s = tr.sample(i);
+    if (!used(s)) continue;
+    const Eigen::Vector3d r = point(s) - c.transpose() * basis(s);
+    rss += r.cwiseProduct(r);
+    spread += (point(s) - mean) * (point(s) - mean).transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread);
+  return AccelFit{c.row(2).transpose(), rss / (n - 3) * m_inv(2, 2), eig.eigenvectors().col(2)};
+}
+
 bool travelled(const Track& tr, double travel) {
   if (travel <= 0 || tr.hist_size < 2) return false;
   return (tr.sample(tr.hist_size - 1).track_point - tr.sample(0).track_point).norm() > travel;
@@ -107,6 +181,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     const ClusterObservation& c = clusters[tr.cluster];
     tr.last_matched = t;
     // Velocity observation from the sample closest to d_t ago.
+    double obs_age = 0;
     if (c.observable) {
       int best = -1;
       double best_err = 0;
@@ -146,8 +221,32 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         tr.velocity_obs = (now - then) / (t - s.t);
         tr.has_velocity_obs = true;
+        obs_age = t - s.t;
       }
       tr.push({t, c.track_point, c.overlap_mean, c.point_count});
+      // From a moving camera the track point's surface offset changes with range and
+      // view, which the fit reads as acceleration: only while the camera is slow.
+      const bool camera_slow = p_.kf.accel_max_camera_speed <= 0 ||
+                               camera_speed_ <= p_.kf.accel_max_camera_speed;
+      if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
+          tr.has_velocity_obs) {
+        if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point)) {
+          // Only the component along the way travelled (the samples' principal
+          // direction): movers speed up, slow down and turn round along their way,
+          // while a walker's gait swings its track point across it, which the fit
+          // would read as acceleration. It is used when it stands out of the fit's
+          // own noise by accel_min_snr.
+          const Eigen::Vector3d& u = f->way;
+          const double a_along = u.dot(f->a);
+          const double sd = std::sqrt(u.cwiseProduct(u).dot(f->var));
+          if (std::abs(a_along) > p_.kf.accel_min_snr * sd) {
+            tr.accel = a_along * u;
+            const double n = tr.accel.norm();
+            if (n > p_.kf.accel_max) tr.accel *= p_.kf.accel_max / n;
+          }
+          tr.velocity_obs += 0.5 * obs_age * tr.accel;
+        }
+      }
     }
     bool to_map = false;
     if (tr.has_velocity_obs) {
@@ -198,6 +297,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     if (!tr.has_velocity_obs && p_.position_update_without_velocity)
       tr.kf.update_position(c.position, r_);
     set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.position);
+    hold_extent(tr, t, p_.size_hold_time);
     if (to_map) {
       // S_c rule: abandon the filter, forward the cluster to map fusion.
       to_map_.push_back(tr.cluster);
@@ -238,6 +338,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.cluster = k;
     if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count});
     set_observation(tr, c, c.position);
+    hold_extent(tr, t, p_.size_hold_time);
     tracks_.push_back(tr);
     ++counters_.created;
   }
@@ -298,6 +399,7 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   match_id_[k] = tr.id;
   if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count});
   set_observation(tr, c, c.position);
+  hold_extent(tr, t, p_.size_hold_time);
   ++counters_.reidentified;
   return true;
 }
@@ -313,6 +415,15 @@ Obstacle Tracker::make_obstacle(const Track& tr) const {
                                                                        : Eigen::Vector3d::Zero();
   o.aabb_min = tr.position + tr.aabb_min_offset;
   o.aabb_max = tr.position + tr.aabb_max_offset;
+  if (tr.extent_key != INT64_MIN) {  // size_hold_time: the held extent about the position
+    for (const auto& b : tr.extent) {
+      if (b.key == INT64_MIN || b.key <= tr.extent_key - Track::kExtentBins) continue;
+      o.aabb_min.head<2>() = o.aabb_min.head<2>().cwiseMin(tr.position.head<2>() + b.lo);
+      o.aabb_max.head<2>() = o.aabb_max.head<2>().cwiseMax(tr.position.head<2>() + b.hi);
+      o.aabb_min.z() = std::min(o.aabb_min.z(), b.z_lo);
+      o.aabb_max.z() = std::max(o.aabb_max.z(), b.z_hi);
+    }
+  }
   o.track_point = tr.position + tr.track_point_offset;
   o.point_count = tr.point_count;
   o.covariance = tr.kf.P();

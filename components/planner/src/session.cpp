@@ -36,6 +36,7 @@ void read(runtime::ParamReader& r, SessionParams& p) {
 
 Session::Session(const SessionParams& params)
     : params_(params), planner_(params_.core), tolerance_(params.mission_tolerance) {
+  if (params_.core.t_pl_fixed_s >= 0) t_pl_ = params_.core.t_pl_fixed_s;
   std::vector<Eigen::Vector3d> w;
   for (const auto& a : params_.mission) w.emplace_back(a[0], a[1], a[2]);
   if (!w.empty()) set_mission(w, params_.mission_repeat, params_.mission_tolerance);
@@ -155,7 +156,8 @@ std::optional<SessionStep> Session::plan(TimeS now) {
                              use_reference ? &reference_ : nullptr);
   reference_ = out.result.primitive;
   have_reference_ = true;
-  t_pl_ = out.result.step_time_s;
+  // t_pl of the next step (eq. 9): this step's time, or the configured constant.
+  t_pl_ = params_.core.t_pl_fixed_s >= 0 ? params_.core.t_pl_fixed_s : out.result.step_time_s;
   last_step_ = now;
   out.current_waypoint = current_;
   return out;

@@ -17,14 +17,16 @@ class ConstantVelocityKf {
     p_ = p0;
   }
 
-  /// Prediction over dt (s) with a_{t-1} = 0:
-  ///   x^- = F x + B a           (eq. 2, the B a term vanishes)
+  /// Prediction over dt (s) with the control input a = a_{t-1} (m/s^2):
+  ///   x^- = F x + B a           (eq. 2; the paper's a_{t-1} = 0 is the default)
   ///   P^- = F P F^T + Q         (eq. 3)
   /// with F = [I dt*I; 0 I], B = [dt^2/2 I; dt I] (eq. 7).
-  void predict(double dt, const Mat6& q) {
+  void predict(double dt, const Mat6& q, const Eigen::Vector3d& a = Eigen::Vector3d::Zero()) {
     Mat6 f = Mat6::Identity();
     f.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
     x_ = f * x_;
+    x_.head<3>() += 0.5 * dt * dt * a;
+    x_.tail<3>() += dt * a;
     p_ = f * p_ * f.transpose() + q;
   }
 

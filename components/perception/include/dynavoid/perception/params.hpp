@@ -28,6 +28,20 @@ struct KalmanParams {
   /// s. For d_t after a manoeuvre the velocity observation uses the oldest sample
   /// taken since the manoeuvre, once it is at least this old (not one across it).
   double maneuver_min_window = 0.066;
+  /// Eq. 2's control input a_{t-1} (extension; the paper sets it to 0): a matched
+  /// track's acceleration from a quadratic fit of its track points over
+  /// accel_window, fed to the prediction (B a) and used to refer the velocity
+  /// observation, a difference over ~d_t centred d_t/2 ago, to now. false: a = 0.
+  bool accel_input = true;
+  double accel_window = 0.5;  ///< s, track-point samples of the fit (at least 5, spanning half)
+  double accel_max = 4.0;     ///< m/s^2, bound on the estimate's magnitude
+  /// The along-track estimate is used only when it exceeds this many of its standard
+  /// deviations (from the fit's residuals); 0: always.
+  double accel_min_snr = 2.0;
+  /// m/s. Only while the camera is slower than this (hovering): from a moving camera
+  /// the track point's offset on the surface changes with range and view, which the
+  /// fit reads as acceleration (crossing-20 at 2 m/s: 0.32 against 0.26 m/s). 0: always.
+  double accel_max_camera_speed = 0.5;
 };
 
 /// Normalisation of the feature vector (eq. 1) to 0-1; every element is clipped.
@@ -67,6 +81,12 @@ struct PerceptionParams {
   double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
   int dynamic_confirm = 6;      ///< consecutive dynamic classifications to become dynamic
+  /// s. A track reports the union of its clusters' boxes over this long (horizontal
+  /// extents about its position, the height range in place), not only the current
+  /// cluster's: near the vehicle the camera sees a part of a person (the FOV clips
+  /// legs and head) and the box shrinks just when the planner needs it (extension).
+  /// 0 = the current cluster's box.
+  double size_hold_time = 2.0;
   /// A track not yet classified (kUnknown) whose last velocity observation was moving
   /// reports its filter velocity while dynamic_confirm counts (extension): the planner
   /// can act on a mover before it is confirmed. Its class stays unknown. false: zero.

@@ -36,6 +36,8 @@ struct Track {
   int coast_misses = 0;       ///< consecutive coasting frames seen through (coast_clear_misses)
   int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
   bool has_velocity_obs = false;             ///< a velocity observation this frame
+  /// Eq. 2's a_{t-1} for the next prediction (kf.accel_input), zero when unknown.
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
   // Last observation, relative to the reported position (for coasting output).
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< reported position
@@ -45,6 +47,18 @@ struct Track {
   Eigen::Vector3d track_point_offset = Eigen::Vector3d::Zero();
   std::uint32_t point_count = 0;
   FeatureVector feature{};  ///< fte of the last matched cluster (ob_1j)
+  /// Extent hold (size_hold_time): the union of the matched clusters' boxes per time
+  /// bin of size_hold_time / kExtentBins. Horizontal: offsets from the reported
+  /// position; vertical: absolute z (a mover's height range stays where it is while
+  /// a near camera's view clips its legs or head).
+  struct ExtentBin {
+    std::int64_t key = INT64_MIN;  ///< floor(t / bin width); INT64_MIN: empty
+    Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();
+    double z_lo = 0, z_hi = 0;
+  };
+  static constexpr int kExtentBins = 8;
+  std::array<ExtentBin, kExtentBins> extent{};
+  std::int64_t extent_key = INT64_MIN;  ///< bin of the last matched frame
   // Ring buffer of displacement samples, oldest first at head.
   std::array<TrackSample, kHistory> history{};
   int hist_head = 0, hist_size = 0;
