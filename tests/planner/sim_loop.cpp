@@ -12,7 +12,9 @@
 // 4 m of the vehicle, and the median ratio of the raw velocity observations). Used to
 // sweep parameters in seconds (oracle, 0.5 s a crossing-20 world) or minutes
 // (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
-// t_pl is the measured step time, so runs of one seed differ slightly.
+// t_pl is the measured step time and the solver has a wall-time limit, so runs of one
+// seed differ slightly; --set planner.t_pl_fixed_s=0.0001 --set
+// planner.solver.max_time_s=10 makes them repeat exactly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
 //                    [--pipeline] [--log FILE.csv]
