@@ -89,8 +89,6 @@ void set_observation(Track& tr, const ClusterObservation& c, const Eigen::Vector
   tr.point_count = c.point_count;
   tr.feature = c.feature;
 }
-// True when the track point moved more than `travel` between the oldest kept
-// sample and the newest (dynamic_hold_travel; false when off or too few samples).
 // Adds the cluster just set by set_observation() to the track's extent hold at t.
 void hold_extent(Track& tr, TimeS t, double hold_time) {
   if (hold_time <= 0) return;
@@ -161,6 +159,8 @@ std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window
   return AccelFit{c.row(2).transpose(), rss / (n - 3) * m_inv(2, 2), eig.eigenvectors().col(2)};
 }
 
+// True when the track point moved more than `travel` between the oldest kept
+// sample and the newest (dynamic_hold_travel; false when off or too few samples).
 bool travelled(const Track& tr, double travel) {
   if (travel <= 0 || tr.hist_size < 2) return false;
   return (tr.sample(tr.hist_size - 1).track_point - tr.sample(0).track_point).norm() > travel;
