@@ -14,6 +14,8 @@ d_t: 0.2                  # s, interval of the track-point displacement (velocit
 v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
 s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)
 dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
+static_map_veto: true     # a moving observation of a cluster mostly in the static map does not count
+                          # towards dynamic_confirm (a mover merging with or occluding it); false: it counts
 report_unconfirmed_velocity: true  # an unknown track whose last observation moved reports its filter velocity (class stays unknown) while it is confirmed (extension); false: zero
 dynamic_release: 3        # consecutive static classifications that make a dynamic track static
                           # again (then S_c applies); 0: dynamic while tracked
@@ -37,6 +39,10 @@ max_count_change: 0.15    # pairs whose cluster sizes differ by more than this s
                           # velocity observation (merge/split/occlusion); 0: off
 count_guard_max_camera_rate: 0.3   # rad/s, ... and turns slower than this (a turning camera clips clusters at the FOV edges); 0: no rate condition
 count_guard_max_camera_speed: 0.5  # m/s, the count guard only while the camera is slower (a moving camera changes cluster sizes by range and FOV clipping); 0: always. crossing-20 pipeline collisions: guard always 15, 13, 12; gated 13, 7; guard off 7, 6 (but hover MOTA 0.69)
+edge_velocity: true       # an image edge of the cluster hidden at either end of the pair, the other free
+                          # at both: velocity across the view from the free edge (extension); false: the track point
+edge_occluders: false     # an edge is hidden by the image border; true: also by a nearer surface just beyond it
+edge_occluder_margin: 0.3 # m, (edge_occluders) a nearer surface is this much in front of the cluster
 gate_last_observation: true   # matching gate d_m also around the last observed position
 coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
                           # before it is deleted ahead of t_kf; 0: coast for t_kf (paper)
@@ -69,7 +75,7 @@ feature:                  # normalisation of the feature vector (eq. 1) to 0-1
 static_map:               # local voxel map of obstacles confirmed static
   enabled: true           # false: no map; static obstacles are reported only while in view
   voxel_size: 0.2         # m, voxel edge
-  radius: 6.0             # m, voxels farther from the camera are dropped
+  radius: 8.0             # m, voxels farther from the camera are dropped (max_range: a static object is mapped wherever it is seen)
   forget_time: 6.0        # s, voxels not seen for this long are dropped
   clear_misses: 3         # frames a voxel in view must be seen through before it is cleared
   max_voxels: 20000       # hard bound on the map size

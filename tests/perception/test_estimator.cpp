@@ -40,6 +40,8 @@ PerceptionParams paper() {
   p.track_point_depth_fraction = 0;
   p.kf.accel_input = false;
   p.size_hold_time = 0;
+  p.edge_velocity = false;
+  p.static_map_veto = false;
   p.dynamic_confirm = 2;
   return p;
 }

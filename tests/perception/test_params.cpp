@@ -85,6 +85,10 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.accel_min_snr, d.kf.accel_min_snr);
   EXPECT_EQ(p.kf.accel_max_camera_speed, d.kf.accel_max_camera_speed);
   EXPECT_EQ(p.size_hold_time, d.size_hold_time);
+  EXPECT_EQ(p.static_map_veto, d.static_map_veto);
+  EXPECT_EQ(p.edge_velocity, d.edge_velocity);
+  EXPECT_EQ(p.edge_occluders, d.edge_occluders);
+  EXPECT_EQ(p.edge_occluder_margin, d.edge_occluder_margin);
   EXPECT_EQ(p.use_feature_vector, d.use_feature_vector);
   EXPECT_EQ(p.use_track_point, d.use_track_point);
   EXPECT_EQ(p.use_fov_overlap, d.use_fov_overlap);

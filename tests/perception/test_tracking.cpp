@@ -44,6 +44,8 @@ PerceptionParams paper(bool map = false) {
   p.track_point_depth_fraction = 0;
   p.kf.accel_input = false;
   p.size_hold_time = 0;
+  p.edge_velocity = false;
+  p.static_map_veto = false;
   return p;
 }
 
@@ -288,6 +290,90 @@ TEST(PerceptionClassification, MovingObstacleIsDynamicThenCoastsForTkf) {
   // THEN after more than t_kf it is deleted
   EXPECT_TRUE(per.obstacles().obstacles.empty());
   EXPECT_EQ(per.tracker().counters().deleted_unmatched, 1u);
+}
+
+TEST(PerceptionClassification, StaticMapVetoKeepsAMergedStaticObstacleStatic) {
+  // GIVEN a static 0.6 x 0.6 face F 4 m ahead, mapped (S_c) after 8 frames, then a
+  // smaller face M that swings +-0.15 m beside it (1 Hz), within the DBSCAN radius:
+  // one cluster, two thirds of it in the map; its centroid moves at up to 0.3 m/s
+  // (v_dy 0.1 here so that this is motion)
+  auto run = [](bool veto) {
+    PerceptionParams p;
+    p.v_dy = 0.1;
+    p.static_map_veto = veto;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    bool dynamic = false;
+    for (int k = 0; k < 90; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 4.0, 0.0, 1.0, 0.3, 0.3, 0.05, 90, 160, 90);
+      if (k >= 10) add_front_face(pts, 4.0, 0.6 + 0.15 * std::sin(2 * M_PI * (t - 10 * kFrame)), 1.0, 0.2, 0.2, 0.05, 90, 160, 90);
+      const auto& out = per.process(cloud_at(t, pts), cam, intrinsics());
+      if (k == 9) {
+        EXPECT_GT(per.static_map().size(), 0u);
+      }
+      for (const auto& o : out.obstacles) dynamic = dynamic || o.cls == ObstacleClass::kDynamic;
+    }
+    return dynamic;
+  };
+  // THEN with the veto it is never dynamic; without it, it is (the test can fail)
+  EXPECT_FALSE(run(true));
+  EXPECT_TRUE(run(false));
+}
+
+TEST(PerceptionClassification, StaticMapVetoLetsAMappedObstacleThatWalksAwayBecomeDynamic) {
+  // GIVEN a 0.5 x 0.5 face that stands 4 m ahead for 0.5 s (mapped static), then
+  // walks left at 1 m/s
+  Perception per(PerceptionParams{});
+  const Pose cam = camera_pose({0, 0, 1});
+  double t_dynamic = -1;
+  for (int k = 0; k < 60 && t_dynamic < 0; ++k) {
+    const double t = k * kFrame;
+    const double y = t < 0.5 ? 0.0 : 1.0 * (t - 0.5);
+    std::vector<PointRGB> pts;
+    add_front_face(pts, 4.0, y, 1.0, 0.25, 0.25, 0.05, 200, 200, 40);
+    const auto& out = per.process(cloud_at(t, pts), cam, intrinsics());
+    if (k == 14) {
+      EXPECT_GT(per.static_map().size(), 0u);
+    }
+    for (const auto& o : out.obstacles)
+      if (o.cls == ObstacleClass::kDynamic && t_dynamic < 0) t_dynamic = t;
+  }
+  // THEN it is dynamic within a second of starting to move: the veto holds only
+  // while most of its points lie in the voxels it stood in
+  EXPECT_GT(t_dynamic, 0.5);
+  EXPECT_LT(t_dynamic, 1.5);
+}
+
+TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeEdge) {
+  // GIVEN a 1 m wide face 4 m ahead entering the view from its left border (at
+  // y = 212 / 230 * 4 = 3.69 m) at 1 m/s to the right (-y): from y = 4.1 to 3.47,
+  // its far side is beyond the border the whole time, so the visible part's centroid
+  // moves at half the speed
+  auto run = [](bool edge) {
+    PerceptionParams p;
+    p.edge_velocity = edge;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
+    for (int k = 0; k < 20; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 4.0, 4.1 - 1.0 * t, 1.0, 0.5, 0.3, 0.05, 200, 200, 40);
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      const auto& tracks = per.tracker().tracks();
+      if (tracks.size() == 1 && tracks[0].has_velocity_obs) v = tracks[0].velocity_obs;
+    }
+    EXPECT_EQ(per.tracker().tracks().size(), 1u);
+    return v;
+  };
+  // THEN the track point alone observes about half the speed; with the free (leading)
+  // edge the velocity across the view is the true one
+  const Eigen::Vector3d v_tp = run(false), v_edge = run(true);
+  EXPECT_NEAR(v_tp.y(), -0.5, 0.15);
+  EXPECT_NEAR(v_edge.y(), -1.0, 0.1);
+  EXPECT_NEAR(v_edge.x(), 0.0, 0.1);
 }
 
 TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {

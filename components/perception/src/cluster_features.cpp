@@ -56,6 +56,7 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
   // Pass 2: variances, and the image-plane AABB (normalised coordinates x/z, y/z).
   Eigen::Vector3d var = Eigen::Vector3d::Zero(), cvar = Eigen::Vector3d::Zero();
   float ulo = std::numeric_limits<float>::infinity(), uhi = -ulo, vlo = ulo, vhi = -ulo;
+  std::uint32_t i_ulo = idx[0], i_uhi = idx[0];
   double zsum = 0;
   for (std::size_t k = 0; k < count; ++k) {
     const auto& q = points[idx[k]];
@@ -65,14 +66,18 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
     zsum += c.z();
     if (c.z() > 0) {
       const float u = c.x() / c.z(), v = c.y() / c.z();
-      ulo = std::min(ulo, u);
-      uhi = std::max(uhi, u);
+      if (u < ulo) ulo = u, i_ulo = idx[k];
+      if (u > uhi) uhi = u, i_uhi = idx[k];
       vlo = std::min(vlo, v);
       vhi = std::max(vhi, v);
     }
   }
   var /= n;
   cvar /= n;
+  out.u_lo = ulo;
+  out.u_hi = uhi;
+  out.v_lo = vlo;
+  out.v_hi = vhi;
   out.position = out.mean;
   if (p_.position_vertical_from_aabb) out.position.z() = 0.5 * (lo.z() + hi.z());
   if (p_.occlusion_completion > 0 && uhi >= ulo) {
@@ -161,6 +166,15 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
       }
     }
     out.has_track_point = true;
+    out.near_depth = static_cast<float>(z_closest);
+    // Silhouette edges at the track point's depth.
+    const std::uint32_t ends[2] = {i_ulo, i_uhi};
+    for (int e = 0; e < 2; ++e) {
+      const auto& q = points[ends[e]];
+      const double ze = cam[ends[e]].z();
+      if (ze > 0)
+        out.edge[e] = camera_centre + (z_closest / ze) * (Eigen::Vector3d(q.x, q.y, q.z) - camera_centre);
+    }
   }
   const bool overlap_ok = !use_overlap || out.overlap_fraction >= p_.min_overlap_fraction;
   out.observable = overlap_ok && (out.has_track_point || !p_.use_track_point) && n_ov > 0;

@@ -55,6 +55,7 @@ Validation PerceptionParams::validate() const {
       require_positive("reid_time", reid_time),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
+      require_non_negative("edge_occluder_margin", edge_occluder_margin),
       require_non_negative("count_guard_max_camera_speed", count_guard_max_camera_speed),
       require_non_negative("count_guard_max_camera_rate", count_guard_max_camera_rate),
       require_range("coast_clear_misses", coast_clear_misses, 0, 1e6),
@@ -102,6 +103,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("v_dy", p.v_dy);
   r.get("s_c", p.s_c);
   r.get("dynamic_confirm", p.dynamic_confirm);
+  r.get("static_map_veto", p.static_map_veto);
   r.get("report_unconfirmed_velocity", p.report_unconfirmed_velocity);
   r.get("dynamic_release", p.dynamic_release);
   r.get("dynamic_hold_travel", p.dynamic_hold_travel);
@@ -123,6 +125,9 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   }
   r.get("track_point_depth_fraction", p.track_point_depth_fraction);
   r.get("max_count_change", p.max_count_change);
+  r.get("edge_velocity", p.edge_velocity);
+  r.get("edge_occluders", p.edge_occluders);
+  r.get("edge_occluder_margin", p.edge_occluder_margin);
   r.get("count_guard_max_camera_speed", p.count_guard_max_camera_speed);
   r.get("count_guard_max_camera_rate", p.count_guard_max_camera_rate);
   r.get("gate_last_observation", p.gate_last_observation);

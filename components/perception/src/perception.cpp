@@ -14,6 +14,37 @@ inline double ms_since(Clock::time_point& t0) {
   t0 = t1;
   return ms;
 }
+// edge_hidden of a cluster (edge_velocity): a side is hidden when its image edge is
+// within one depth cell of the image border, or when a return nearer than the
+// cluster's front by `margin` lies in the depth cells just beyond it, along its height.
+void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthImage& depth,
+                       int cell_px, float margin, bool occluders) {
+  c.edge_hidden = {false, false};
+  if (!(c.u_hi >= c.u_lo) || !c.has_track_point) return;
+  const float cell = static_cast<float>(cell_px);
+  const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
+  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  const float w = static_cast<float>(k.width);
+  const float v0 = fy * c.v_lo + cy, v1 = fy * c.v_hi + cy;
+  const float z_front = c.near_depth - margin;
+  const float u_edge[2] = {fx * c.u_lo + cx, fx * c.u_hi + cx};
+  for (int e = 0; e < 2; ++e) {
+    const float u = u_edge[e];
+    if (e == 0 ? u < cell : u > w - cell) {
+      c.edge_hidden[e] = true;
+      continue;
+    }
+    if (!occluders) continue;
+    const float dir = e == 0 ? -1.0f : 1.0f;
+    bool hidden = false;
+    for (float v = v0; v <= v1 + cell && !hidden; v += cell) {
+      const float vv = std::min(v, v1);
+      hidden = depth.min_depth(u + dir, vv) < z_front || depth.min_depth(u + dir * cell, vv) < z_front;
+    }
+    c.edge_hidden[e] = hidden;
+  }
+}
+
 const PerceptionParams& checked(const PerceptionParams& p) {
   if (const auto v = p.validate()) throw std::invalid_argument(v->key + ": " + v->reason);
   return p;
@@ -66,7 +97,7 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   cam_.clear();
   overlap_.clear();
   const bool map_on = p_.static_map.enabled;
-  const bool depth_on = map_on || p_.coast_clear_misses > 0;
+  const bool depth_on = map_on || p_.coast_clear_misses > 0 || p_.edge_velocity;
   if (depth_on) depth_.reset(intr, p_.static_map.depth_cell_px);
   const float zmax = static_cast<float>(max_range);
   for (const PointRGB& q : world_cloud.points) {
@@ -116,6 +147,9 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
     const std::uint32_t* idx = cluster_idx_.data() + cluster_start_[c];
     const std::size_t n = cluster_start_[c + 1] - cluster_start_[c];
     features_.compute(points_, cam_, overlap_, idx, n, camera_pose.translation(), clusters_[c]);
+    if (p_.edge_velocity)
+      mark_hidden_edges(clusters_[c], intr, depth_, p_.static_map.depth_cell_px,
+                        static_cast<float>(p_.edge_occluder_margin), p_.edge_occluders);
     if (map_on && map_.size() > 0) {
       // Static-map prior: sample up to 64 points; touching refreshes the voxels.
       const std::size_t stride = std::max<std::size_t>(1, n / 64);

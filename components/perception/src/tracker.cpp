@@ -214,16 +214,36 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         const double a = s.point_count, b = c.point_count;
         return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
       };
+      // edge_velocity: an edge hidden at either end and the other free at both.
+      int free_edge = -1;
+      Eigen::Vector3d across = Eigen::Vector3d::Zero();
+      if (best >= 0 && p_.edge_velocity && p_.use_track_point) {
+        const TrackSample& s = tr.sample(best);
+        const bool hidden[2] = {s.edge_hidden[0] || c.edge_hidden[0], s.edge_hidden[1] || c.edge_hidden[1]};
+        if (hidden[0] != hidden[1]) free_edge = hidden[0] ? 1 : 0;
+        // The view's horizontal across direction at the cluster: edge to edge.
+        across = c.edge[1] - c.edge[0];
+        across.z() = 0;
+        if (across.norm() < 1e-3) free_edge = -1;
+        else across.normalize();
+      }
       if (best >= 0 && !count_ok(tr.sample(best))) ++counters_.count_change_rejected;
       if (best >= 0 && count_ok(tr.sample(best))) {
         const TrackSample& s = tr.sample(best);
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         tr.velocity_obs = (now - then) / (t - s.t);
+        if (free_edge >= 0) {
+          // Across the view, the free edge moves with the obstacle; the track point's
+          // bearing shifts as the hidden side uncovers or hides it.
+          const Eigen::Vector3d v_edge = (c.edge[free_edge] - s.edge[free_edge]) / (t - s.t);
+          tr.velocity_obs += across * across.dot(v_edge - tr.velocity_obs);
+          ++counters_.edge_observations;
+        }
         tr.has_velocity_obs = true;
         obs_age = t - s.t;
       }
-      tr.push({t, c.track_point, c.overlap_mean, c.point_count});
+      tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden});
       // From a moving camera the track point's surface offset changes with range and
       // view, which the fit reads as acceleration: only while the camera is slow.
       const bool camera_slow = p_.kf.accel_max_camera_speed <= 0 ||
@@ -267,8 +287,15 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         }
       }
       tr.kf.update(z, r_);           // eq. 4-6
-      const bool dynamic_obs = moving && tr.kf.velocity().norm() > v_dy;
-      if (dynamic_obs) {
+      // A cluster lying mostly in the static map's occupied voxels is a static
+      // obstacle; its motion is a mover merging with it or occluding part of it, so
+      // it does not count towards dynamic_confirm (static_map_veto).
+      const bool vetoed = p_.static_map_veto && c.static_prior && tr.cls != ObstacleClass::kDynamic;
+      const bool dynamic_obs = moving && tr.kf.velocity().norm() > v_dy && !vetoed;
+      if (vetoed && moving) {
+        tr.static_count = 0;
+        tr.dynamic_count = 0;
+      } else if (dynamic_obs) {
         ++tr.dynamic_count;
         tr.static_count = 0;
       } else if (!moving) {
@@ -336,7 +363,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.t_filter = t;
     tr.last_matched = t;
     tr.cluster = k;
-    if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count});
+    if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden});
     set_observation(tr, c, c.position);
     hold_extent(tr, t, p_.size_hold_time);
     tracks_.push_back(tr);
@@ -397,7 +424,7 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   tr.has_velocity_obs = false;
   cluster_track_[k] = best - 1;
   match_id_[k] = tr.id;
-  if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count});
+  if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden});
   set_observation(tr, c, c.position);
   hold_extent(tr, t, p_.size_hold_time);
   ++counters_.reidentified;

@@ -50,6 +50,16 @@ struct ClusterObservation {
   bool observable = false;
   std::uint32_t point_count = 0;
   bool static_prior = false;  ///< most of its points lie in occupied static-map voxels
+  /// Image extent in normalised coordinates (x/z, y/z); lo > hi when empty.
+  float u_lo = 1, u_hi = -1, v_lo = 1, v_hi = -1;
+  /// Silhouette edges (edge_velocity): the cluster's leftmost [0] and rightmost [1]
+  /// image points (smallest / largest x/z), in E, moved along their viewing rays to
+  /// the track point's depth. edge_hidden[s]: that edge is not the obstacle's own (the
+  /// image border, or a nearer surface just beyond it, hides the obstacle there);
+  /// set by Perception from its depth image.
+  std::array<Eigen::Vector3d, 2> edge{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<bool, 2> edge_hidden{false, false};
+  float near_depth = 0;  ///< m, the track point's camera depth (closest points' mean z)
 };
 
 /// Computes ClusterObservation from a cluster's points; reuses its scratch buffer.

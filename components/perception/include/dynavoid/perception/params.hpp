@@ -57,7 +57,7 @@ struct FeatureParams {
 struct StaticMapParams {
   bool enabled = true;
   double voxel_size = 0.2;     ///< m, voxel edge
-  double radius = 6.0;         ///< m, voxels farther than this from the camera are dropped
+  double radius = 8.0;         ///< m, voxels farther than this from the camera are dropped (max_range)
   double forget_time = 6.0;    ///< s, voxels not seen for this long are dropped
   int clear_misses = 3;        ///< frames a voxel must be seen through (in FOV, free) to be cleared
   int max_voxels = 20000;      ///< hard bound on the map size (inserts beyond are counted, skipped)
@@ -81,6 +81,10 @@ struct PerceptionParams {
   double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
   int dynamic_confirm = 6;      ///< consecutive dynamic classifications to become dynamic
+  /// A moving observation of a cluster that lies mostly in the static map's occupied
+  /// voxels (its static prior) does not count towards dynamic_confirm: it is a mover
+  /// merging with a static obstacle or occluding part of it (extension). false: it counts.
+  bool static_map_veto = true;
   /// s. A track reports the union of its clusters' boxes over this long (horizontal
   /// extents about its position, the height range in place), not only the current
   /// cluster's: near the vehicle the camera sees a part of a person (the FOV clips
@@ -126,6 +130,16 @@ struct PerceptionParams {
   /// Displacement pairs whose cluster sizes differ by more than this fraction of
   /// the larger are no velocity observation (merge, split, occlusion); 0 = off.
   double max_count_change = 0.15;
+  /// Silhouette-edge velocity (extension): when a cluster's left or right image edge
+  /// is hidden at either end of the displacement pair and the other edge is free at
+  /// both, the velocity across the view comes from the free edge's displacement, not
+  /// the track point's, whose bearing shifts as the hidden side of the obstacle comes
+  /// into view or leaves it. An edge is hidden by the image border (within one depth
+  /// cell), and with edge_occluders also by a surface nearer than the cluster by
+  /// edge_occluder_margin just beyond it. false: the track point only (the paper).
+  bool edge_velocity = true;
+  bool edge_occluders = false;
+  double edge_occluder_margin = 0.3;  ///< m, "nearer surface": this much in front of the cluster
   /// The count guard applies only while the camera moves slower than this (m/s):
   /// from a moving camera a cluster's size changes with range, view and FOV clipping,
   /// so a size change no longer tells a merge from a motion. 0 = always.

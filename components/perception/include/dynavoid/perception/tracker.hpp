@@ -20,6 +20,8 @@ struct TrackSample {
   Eigen::Vector3d track_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   std::uint32_t point_count = 0;  ///< cluster size (max_count_change)
+  std::array<Eigen::Vector3d, 2> edge{};  ///< silhouette edges (edge_velocity)
+  std::array<bool, 2> edge_hidden{true, true};
 };
 
 struct Track {
@@ -76,6 +78,7 @@ struct TrackerCounters {
   std::uint64_t maneuvers = 0;          ///< velocity covariance resets (kf.maneuver_nis)
   std::uint64_t deleted_seen_through = 0;  ///< coasting tracks deleted by coast_clear_misses
   std::uint64_t reidentified = 0;       ///< clusters that continued a lost dynamic track
+  std::uint64_t edge_observations = 0;  ///< velocity observations across the view from a free edge
 };
 
 class Tracker {
