@@ -39,6 +39,8 @@ max_count_change: 0.15    # pairs whose cluster sizes differ by more than this s
                           # velocity observation (merge/split/occlusion); 0: off
 count_guard_max_camera_rate: 0.3   # rad/s, ... and turns slower than this (a turning camera clips clusters at the FOV edges); 0: no rate condition
 count_guard_max_camera_speed: 0.5  # m/s, the count guard only while the camera is slower (a moving camera changes cluster sizes by range and FOV clipping); 0: always. crossing-20 pipeline collisions: guard always 15, 13, 12; gated 13, 7; guard off 7, 6 (but hover MOTA 0.69)
+track_point_view_correction: true  # velocity of the point behind the track point on its ray where the cluster's
+                          # outline lies (about the centre), not of the visible front (extension); false: the track point
 edge_velocity: true       # an image edge of the cluster hidden at either end of the pair, the other free
                           # at both: velocity across the view from the free edge (extension); false: the track point
 edge_occluders: false     # an edge is hidden by the image border; true: also by a nearer surface just beyond it

@@ -41,6 +41,7 @@ PerceptionParams paper() {
   p.kf.accel_input = false;
   p.size_hold_time = 0;
   p.edge_velocity = false;
+  p.track_point_view_correction = false;
   p.static_map_veto = false;
   p.dynamic_confirm = 2;
   return p;

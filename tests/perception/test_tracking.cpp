@@ -45,6 +45,7 @@ PerceptionParams paper(bool map = false) {
   p.kf.accel_input = false;
   p.size_hold_time = 0;
   p.edge_velocity = false;
+  p.track_point_view_correction = false;
   p.static_map_veto = false;
   return p;
 }
@@ -374,6 +375,46 @@ TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeE
   EXPECT_NEAR(v_tp.y(), -0.5, 0.15);
   EXPECT_NEAR(v_edge.y(), -1.0, 0.1);
   EXPECT_NEAR(v_edge.x(), 0.0, 0.1);
+}
+
+TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlidingFronts) {
+  // GIVEN a sphere (r 0.3 m) 3 m ahead crossing the view at 1 m/s, seen as a depth
+  // camera sees it: only its half facing the camera, which slides round the sphere as
+  // the bearing turns (a body's visible front does)
+  auto run = [](bool correction) {
+    PerceptionParams p;
+    p.track_point_view_correction = correction;
+    Perception per(p);
+    const Eigen::Vector3d eye(0, 0, 1);
+    const Pose cam = camera_pose(eye);
+    const double r = 0.3;
+    Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
+    for (int k = 0; k < 16; ++k) {
+      const double t = k * kFrame;
+      const Eigen::Vector3d c(3.0, -0.25 + 1.0 * t, 1.0);
+      const Eigen::Vector3d ray = (c - eye).normalized();
+      const Eigen::Vector3d e1 = Eigen::Vector3d::UnitZ().cross(ray).normalized(), e2 = ray.cross(e1);
+      std::vector<PointRGB> pts;
+      for (double a = -r; a <= r; a += 0.0125)  // a pixel at 3 m
+        for (double b = -r; b <= r; b += 0.0125) {
+          if (a * a + b * b >= r * r) continue;
+          const Eigen::Vector3d q = c + a * e1 + b * e2 - std::sqrt(r * r - a * a - b * b) * ray;
+          pts.push_back({static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), 200, 60, 60});
+        }
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      const auto& tracks = per.tracker().tracks();
+      if (tracks.size() == 1 && tracks[0].has_velocity_obs) v = tracks[0].velocity_obs;
+    }
+    return v;
+  };
+  // THEN the visible front's displacement under-reads the speed by about its offset
+  // from the centre over the range (the middle part's front is ~0.28 m ahead of the
+  // centre: 1 - 0.28 / 3 = 0.91 m/s); the point as far behind it as the outline is
+  // (about the centre) moves at the sphere's speed
+  const Eigen::Vector3d v_front = run(false), v_centre = run(true);
+  EXPECT_NEAR(v_front.y(), 0.91, 0.03);
+  EXPECT_NEAR(v_centre.y(), 1.0, 0.03);
+  EXPECT_NEAR(v_centre.x(), 0.0, 0.05);
 }
 
 TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {

@@ -169,12 +169,20 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
     out.near_depth = static_cast<float>(z_closest);
     // Silhouette edges at the track point's depth.
     const std::uint32_t ends[2] = {i_ulo, i_uhi};
+    double z_edges = 0;
     for (int e = 0; e < 2; ++e) {
       const auto& q = points[ends[e]];
       const double ze = cam[ends[e]].z();
+      z_edges += 0.5 * ze;
       if (ze > 0)
         out.edge[e] = camera_centre + (z_closest / ze) * (Eigen::Vector3d(q.x, q.y, q.z) - camera_centre);
     }
+    // Silhouette depth: a convex body's outline lies about as deep as its centre, its
+    // front (the track point) nearer; bounded by the body's half width across the view.
+    const double half_width = 0.5 * (out.edge[1] - out.edge[0]).norm();
+    out.silhouette_offset = std::clamp(z_edges - z_closest, 0.0, half_width);
+    const Eigen::Vector3d ray = out.track_point - camera_centre;
+    if (ray.norm() > 1e-6) out.ray = ray.normalized();
   }
   const bool overlap_ok = !use_overlap || out.overlap_fraction >= p_.min_overlap_fraction;
   out.observable = overlap_ok && (out.has_track_point || !p_.use_track_point) && n_ov > 0;

@@ -126,6 +126,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("track_point_depth_fraction", p.track_point_depth_fraction);
   r.get("max_count_change", p.max_count_change);
   r.get("edge_velocity", p.edge_velocity);
+  r.get("track_point_view_correction", p.track_point_view_correction);
   r.get("edge_occluders", p.edge_occluders);
   r.get("edge_occluder_margin", p.edge_occluder_margin);
   r.get("count_guard_max_camera_speed", p.count_guard_max_camera_speed);

@@ -233,6 +233,13 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         tr.velocity_obs = (now - then) / (t - s.t);
+        if (p_.use_track_point && p_.track_point_view_correction)
+          // The track point lies on the visible front; the body's centre is about
+          // silhouette_offset behind it along the ray. As the view turns (the obstacle
+          // passes, the camera moves) the visible front slides round the body against
+          // the turn: the displacement of a point that far behind on both rays (the
+          // same offset at both ends) is the centre's.
+          tr.velocity_obs += c.silhouette_offset * (c.ray - s.ray) / (t - s.t);
         if (free_edge >= 0) {
           // Across the view, the free edge moves with the obstacle; the track point's
           // bearing shifts as the hidden side uncovers or hides it.
@@ -243,7 +250,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         tr.has_velocity_obs = true;
         obs_age = t - s.t;
       }
-      tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden});
+      tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
       // From a moving camera the track point's surface offset changes with range and
       // view, which the fit reads as acceleration: only while the camera is slow.
       const bool camera_slow = p_.kf.accel_max_camera_speed <= 0 ||
@@ -363,7 +370,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.t_filter = t;
     tr.last_matched = t;
     tr.cluster = k;
-    if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden});
+    if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
     set_observation(tr, c, c.position);
     hold_extent(tr, t, p_.size_hold_time);
     tracks_.push_back(tr);
@@ -424,7 +431,7 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   tr.has_velocity_obs = false;
   cluster_track_[k] = best - 1;
   match_id_[k] = tr.id;
-  if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden});
+  if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
   set_observation(tr, c, c.position);
   hold_extent(tr, t, p_.size_hold_time);
   ++counters_.reidentified;

@@ -60,6 +60,12 @@ struct ClusterObservation {
   std::array<Eigen::Vector3d, 2> edge{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, 2> edge_hidden{false, false};
   float near_depth = 0;  ///< m, the track point's camera depth (closest points' mean z)
+  /// Unit viewing ray from the optical centre to the track point (E), and how far
+  /// behind the track point the cluster's outline lies along the camera z (its
+  /// extremal points' mean depth minus the track point's, in [0, half its width]):
+  /// track_point_view_correction.
+  Eigen::Vector3d ray = Eigen::Vector3d::UnitX();
+  double silhouette_offset = 0;
 };
 
 /// Computes ClusterObservation from a cluster's points; reuses its scratch buffer.

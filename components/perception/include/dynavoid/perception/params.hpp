@@ -137,6 +137,10 @@ struct PerceptionParams {
   /// into view or leaves it. An edge is hidden by the image border (within one depth
   /// cell), and with edge_occluders also by a surface nearer than the cluster by
   /// edge_occluder_margin just beyond it. false: the track point only (the paper).
+  /// The velocity observation is that of a point silhouette_offset behind the track
+  /// point on its viewing ray (about the body's centre), not of the visible front,
+  /// which slides round a body as the view turns (extension). false: the track point.
+  bool track_point_view_correction = true;
   bool edge_velocity = true;
   bool edge_occluders = false;
   double edge_occluder_margin = 0.3;  ///< m, "nearer surface": this much in front of the cluster

@@ -22,6 +22,7 @@ struct TrackSample {
   std::uint32_t point_count = 0;  ///< cluster size (max_count_change)
   std::array<Eigen::Vector3d, 2> edge{};  ///< silhouette edges (edge_velocity)
   std::array<bool, 2> edge_hidden{true, true};
+  Eigen::Vector3d ray = Eigen::Vector3d::UnitX();  ///< viewing ray of the track point
 };
 
 struct Track {
