@@ -2,6 +2,8 @@
 # the values below are the defaults. Units SI. See components/sim/README.md.
 physics_hz: 500             # fixed integration step 2 ms
 oracle_keep_s: 0.7          # oracle keeps a track 0.7 s after it leaves the FOV (t_kf)
+oracle_delay_s: 0.0         # s, a degraded oracle: an obstacle is reported once it has been in the FOV this long
+oracle_velocity_scale: 1.0  # ... with its true velocity times this (what perception's shortfalls cost the planner)
 controller:                 # PX4 mc_pos_control defaults (acceleration-based gains)
   xy_p: 0.95                # MPC_XY_P
   z_p: 1.0                  # MPC_Z_P

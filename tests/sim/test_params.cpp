@@ -43,13 +43,16 @@ TEST(SimParams, ShippedSimYamlLoads) {
 
 TEST(SimParams, ReadsEveryKey) {
   ParamReader r = ParamReader::from_string(
-      "physics_hz: 250\noracle_keep_s: 0.5\ncontroller: {xy_p: 1.1, delay_s: 0.02}\n"
+      "physics_hz: 250\noracle_keep_s: 0.5\noracle_delay_s: 0.2\noracle_velocity_scale: 0.9\n"
+      "controller: {xy_p: 1.1, delay_s: 0.02}\n"
       "px4: {com_of_loss_t: 0.5, start_armed: false}\nodometry: {latency_s: 0.01}\n"
       "render: {ground: true, threads: 2}\n",
       "sim.yaml");
   SimParams p;
   read(r, p);
   EXPECT_DOUBLE_EQ(p.physics_hz, 250);
+  EXPECT_DOUBLE_EQ(p.oracle_delay_s, 0.2);
+  EXPECT_DOUBLE_EQ(p.oracle_velocity_scale, 0.9);
   EXPECT_DOUBLE_EQ(p.controller.xy_p, 1.1);
   EXPECT_DOUBLE_EQ(p.controller.delay_s, 0.02);
   EXPECT_FALSE(p.px4.start_armed);

@@ -265,6 +265,55 @@ obstacles:
   EXPECT_EQ(sim.oracle().obstacles[0].id, 1u);
 }
 
+TEST(SimWorld, DegradedOracleReportsAfterItsDelayWithScaledVelocities) {
+  // GIVEN an oracle with a 0.3 s delay and half speeds, a static ball in view from
+  // the start, and a mover that enters the view from its left border (y from 6 at
+  // -2 m/s, 4 m ahead)
+  const Scenario s = load_scenario_from_string(R"(
+name: oracle
+perception: oracle
+obstacles:
+  - {shape: sphere, radius: 0.3, center: [5, 0, 1.2]}
+  - {shape: sphere, radius: 0.3, center: [4, 6, 1.2], motion: {type: line, velocity: [0, -2, 0]}}
+)");
+  SimParams p;
+  p.oracle_delay_s = 0.3;
+  p.oracle_velocity_scale = 0.5;
+  Simulator sim(s, p);
+  auto run_to = [&](double t) {
+    bool frame = false;
+    do frame = sim.step().frame;
+    while (sim.now() < t - 1e-9 || !frame);
+  };
+  auto has = [&](std::uint32_t id) {
+    for (const auto& o : sim.oracle().obstacles)
+      if (o.id == id) return true;
+    return false;
+  };
+  run_to(0.25);
+  EXPECT_FALSE(has(1));
+  run_to(0.34);
+  EXPECT_TRUE(has(1));
+  // THEN the ball is reported 0.3 s after the first frame, and the mover 0.3 s after
+  // the first frame its AABB is in the frustum, with half its velocity.
+  double t_in = -1;
+  while (sim.now() < 2.0 && t_in < 0) {
+    run_to(sim.now() + 0.03);
+    if (sim.ground_truth().obstacles[1].in_fov) t_in = sim.now();
+  }
+  ASSERT_GT(t_in, 0);
+  EXPECT_FALSE(has(2));
+  run_to(t_in + 0.25);
+  EXPECT_FALSE(has(2));
+  run_to(t_in + 0.34);
+  ASSERT_TRUE(has(2));
+  for (const auto& o : sim.oracle().obstacles) {
+    if (o.id == 2) {
+      EXPECT_TRUE(o.velocity.isApprox(Vector3d(0, -1, 0)));
+    }
+  }
+}
+
 TEST(SimWorld, GroundContactAfterFlightIsACollisionWithIdZero) {
   // GIVEN a vehicle hovering at 1.2 m (radius 0.25) with nothing around
   const Scenario s = load_scenario_from_string(R"(

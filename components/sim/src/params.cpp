@@ -9,6 +9,8 @@ Validation SimParams::validate() const {
   return first_invalid({
       require_range("physics_hz", physics_hz, 100, 2000),
       require_non_negative("oracle_keep_s", oracle_keep_s),
+      require_non_negative("oracle_delay_s", oracle_delay_s),
+      require_non_negative("oracle_velocity_scale", oracle_velocity_scale),
       require_positive("controller.xy_p", c.xy_p),
       require_positive("controller.z_p", c.z_p),
       require_positive("controller.xy_vel_p", c.xy_vel_p),
@@ -46,6 +48,8 @@ Validation SimParams::validate() const {
 void read(ParamReader& r, SimParams& p) {
   r.get("physics_hz", p.physics_hz);
   r.get("oracle_keep_s", p.oracle_keep_s);
+  r.get("oracle_delay_s", p.oracle_delay_s);
+  r.get("oracle_velocity_scale", p.oracle_velocity_scale);
   {
     ParamReader c = r.child("controller");
     ControllerParams& k = p.controller;

@@ -283,19 +283,22 @@ void Simulator::emit_frame() {
       ob.id = o.id;
       ob.cls = o.dynamic ? ObstacleClass::kDynamic : ObstacleClass::kStatic;
       ob.position = o.center;
-      ob.velocity = o.dynamic ? o.velocity : Vector3d::Zero();
+      ob.velocity = o.dynamic ? Vector3d(params_.oracle_velocity_scale * o.velocity) : Vector3d::Zero();
       ob.aabb_min = o.aabb_min;
       ob.aabb_max = o.aabb_max;
       ob.track_point = o.center;
       ob.point_count = visible_[i];
-      oracle_tracks_[o.id] = {ob, now()};
+      const auto known = oracle_tracks_.find(o.id);
+      const TimeS first = known == oracle_tracks_.end() ? now() : known->second.first_seen;
+      oracle_tracks_[o.id] = {ob, now(), first};
     }
   }
   for (auto it = oracle_tracks_.begin(); it != oracle_tracks_.end();) {
     if (now() - it->second.last_seen > params_.oracle_keep_s + 1e-9) {
       it = oracle_tracks_.erase(it);
     } else {
-      oracle_.obstacles.push_back(it->second.last);
+      if (it->second.last_seen - it->second.first_seen + 1e-9 >= params_.oracle_delay_s)
+        oracle_.obstacles.push_back(it->second.last);
       ++it;
     }
   }

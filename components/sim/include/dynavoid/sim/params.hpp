@@ -58,6 +58,11 @@ struct RenderParams {
 struct SimParams {
   double physics_hz = 500;      ///< fixed integration rate, Hz (250-1000)
   double oracle_keep_s = 0.7;   ///< oracle keeps a track this long after it leaves the FOV (t_kf)
+  /// s. A degraded oracle, to measure what perception's shortfalls cost the planner:
+  /// an obstacle is reported only once it has been in the FOV this long (a detection
+  /// and confirmation delay); 0: at once.
+  double oracle_delay_s = 0.0;
+  double oracle_velocity_scale = 1.0;  ///< reported velocities are the true ones times this
   ControllerParams controller;
   Px4Params px4;
   OdometryParams odometry;

@@ -143,6 +143,7 @@ class Simulator {
   struct OracleTrack {
     Obstacle last;
     TimeS last_seen = 0;
+    TimeS first_seen = 0;  ///< start of the current stay in the FOV (oracle_delay_s)
   };
   std::unordered_map<std::uint32_t, OracleTrack> oracle_tracks_;
 
