@@ -52,7 +52,9 @@ coast_clear_depth_margin: 0.5  # m, "nothing there": no return nearer than its d
 position_vertical_from_aabb: true   # observed position height = AABB mid-height (false: mean)
 occlusion_completion: 0.35 # observed position moved back along its ray by this x half the
                           # cluster's horizontal extent (hidden back); 0: the mean (paper)
-use_fov_overlap: true     # displacement only from points seen by both views (now and ~d_t ago)
+use_fov_overlap: false    # true: displacement only from points seen by both views (now and ~d_t ago; the paper).
+                          # Off: from the moving vehicle it delays a mover's first velocity ~0.17 s (median) and
+                          # cost crossing-20 1.2 collisions a world (planner_sim_loop --pipeline, 80 worlds)
 min_overlap_fraction: 0.5 # share of a cluster inside the FOV overlap for a velocity sample
 size_hold_time: 2.0       # s, a track reports the union of its clusters' boxes over this long (near
                           # the vehicle the view clips a person to a torso); 0: the current cluster's box

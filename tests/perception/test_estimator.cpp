@@ -42,6 +42,7 @@ PerceptionParams paper() {
   p.size_hold_time = 0;
   p.edge_velocity = false;
   p.track_point_view_correction = false;
+  p.use_fov_overlap = true;
   p.static_map_veto = false;
   p.dynamic_confirm = 2;
   return p;

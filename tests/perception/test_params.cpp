@@ -42,7 +42,8 @@ TEST(PerceptionParams, DefaultsAreValidAndArePaperTable2) {
   EXPECT_DOUBLE_EQ(p.v_dy, 0.3);
   EXPECT_EQ(p.s_c, 3);
   EXPECT_DOUBLE_EQ(p.max_range, 8.0);
-  EXPECT_TRUE(p.use_feature_vector && p.use_track_point && p.use_fov_overlap);
+  EXPECT_TRUE(p.use_feature_vector && p.use_track_point);
+  EXPECT_FALSE(p.use_fov_overlap);  // the paper's FOV overlap is a switch, off by default
 }
 
 TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {

@@ -46,6 +46,7 @@ PerceptionParams paper(bool map = false) {
   p.size_hold_time = 0;
   p.edge_velocity = false;
   p.track_point_view_correction = false;
+  p.use_fov_overlap = true;
   p.static_map_veto = false;
   return p;
 }
@@ -355,13 +356,16 @@ TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeE
   auto run = [](bool edge) {
     PerceptionParams p;
     p.edge_velocity = edge;
+    p.max_count_change = 0;  // the visible part grows: the count guard would void every pair
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
     Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
     for (int k = 0; k < 20; ++k) {
       const double t = k * kFrame;
-      std::vector<PointRGB> pts;
-      add_front_face(pts, 4.0, 4.1 - 1.0 * t, 1.0, 0.5, 0.3, 0.05, 200, 200, 40);
+      std::vector<PointRGB> face, pts;
+      add_front_face(face, 4.0, 4.1 - 1.0 * t, 1.0, 0.5, 0.3, 0.05, 200, 200, 40);
+      for (const auto& q : face)  // the camera sees only the part inside its image
+        if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
       per.process(cloud_at(t, pts), cam, intrinsics());
       const auto& tracks = per.tracker().tracks();
       if (tracks.size() == 1 && tracks[0].has_velocity_obs) v = tracks[0].velocity_obs;
@@ -421,8 +425,10 @@ TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {
   // GIVEN a camera that moves 2 m to the right between t = 0 and t = 0.2, an
   // obstacle seen by both views (bearing -14 deg, then +14 deg) and one that only
   // the new view sees (bearing -54 deg from the old pose, -31 deg from the new);
-  // both are curved (bulged) fronts like a torso
-  Perception per(no_map());
+  // both are curved (bulged) fronts like a torso; the FOV overlap on (the paper)
+  PerceptionParams p = no_map();
+  p.use_fov_overlap = true;
+  Perception per(p);
   auto face_at = [](std::vector<PointRGB>& pts, double x, double y) {
     add_front_face(pts, x, y, 1.0, 0.25, 0.25, 0.05, 100, 100, 100, 0.5);
   };

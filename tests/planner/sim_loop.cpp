@@ -9,7 +9,10 @@
 // egomotion and perception cores fed with the rendered frames and the bridge's states
 // (no processing latency; the summary then also gives the reported dynamic velocities
 // against the truth: mean along-track ratio, error mean and median, the same within
-// 4 m of the vehicle, and the median ratio of the raw velocity observations). Used to
+// 4 m of the vehicle, the median ratio of the raw velocity observations, and the
+// detection delay: from a mover's AABB entering the frustum, after 0.7 s out of it, to
+// the first report within 0.5 m of it that is dynamic or moving, p50 / p90, with the
+// count of such entries never reported). Used to
 // sweep parameters in seconds (oracle, 0.5 s a crossing-20 world) or minutes
 // (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
 // t_pl is the measured step time and the solver has a wall-time limit, so runs of one
@@ -67,11 +70,13 @@ double mean(const std::vector<double>& v) {
   for (double x : v) s += x;
   return v.empty() ? NAN : s / static_cast<double>(v.size());
 }
-double median(std::vector<double> v) {
+double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
 }
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 // The sim's and the bridge's PX4 mirrors are separate structs with the same fields.
 bridge::Px4Odometry to_bridge(const sim::px4::VehicleOdometry& o) {
@@ -290,6 +295,15 @@ int main(int argc, char** argv) {
   // --pipeline: reported dynamic velocities against the truth (along-track ratios and
   // errors; also within 4 m of the vehicle) and the raw observations' ratios.
   std::vector<double> vel_ratios, vel_errs, near_ratios, near_errs, obs_ratios;
+  // --pipeline: detection delay, from a mover's AABB entering the frustum (after 0.7 s
+  // out of it) to the first report within 0.5 m of it that is dynamic or moving.
+  struct Episode {
+    bool open = false, reported = false;
+    double t_enter = 0, t_last_in = -1e9;
+  };
+  std::map<std::uint32_t, Episode> episodes;
+  std::vector<double> detect_delays;
+  long episodes_unreported = 0;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
   std::vector<Eigen::Vector3d> mission;
@@ -435,6 +449,26 @@ int main(int argc, char** argv) {
               near_errs.push_back(err);
             }
           }
+          for (const auto& g : simulator.ground_truth().obstacles) {
+            if (!g.dynamic) continue;
+            Episode& e = episodes[g.id];
+            if (g.in_fov) {
+              if (!e.open || now - e.t_last_in > 0.7) {
+                if (e.open && !e.reported) ++episodes_unreported;
+                e = Episode{true, false, now, now};
+              }
+              e.t_last_in = now;
+            }
+            if (!e.open || e.reported) continue;
+            for (const auto& o : set.obstacles) {
+              if ((o.position - g.centroid).head<2>().norm() > 0.5) continue;
+              if (o.cls == ObstacleClass::kDynamic || o.velocity.norm() > 0.3) {
+                e.reported = true;
+                detect_delays.push_back(now - e.t_enter);
+                break;
+              }
+            }
+          }
           // The raw velocity observations (track-point displacement over d_t).
           for (const auto& tr : perc->tracker().tracks())
             if (tr.has_velocity_obs)
@@ -550,7 +584,8 @@ int main(int argc, char** argv) {
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
-              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f obs_along_ratio_p50=%.3f\n",
+              "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f obs_along_ratio_p50=%.3f "
+              "detect_delay_p50=%.3f detect_delay_p90=%.3f detected=%zu undetected=%ld\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
@@ -559,6 +594,7 @@ int main(int argc, char** argv) {
               track_v_sum / std::max(1L, track_n), static_cast<double>(rate_over) / std::max(1L, rate_n),
               opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, mean(vel_ratios), mean(vel_errs),
               median(vel_errs), mean(near_ratios), median(near_ratios), median(near_errs),
-              median(obs_ratios));
+              median(obs_ratios), median(detect_delays), quantile(detect_delays, 0.9), detect_delays.size(),
+              episodes_unreported);
   return completed && simulator.collisions().empty() ? 0 : 1;
 }

@@ -164,7 +164,12 @@ struct PerceptionParams {
   /// Observed position p^m_2 moved back along its viewing ray by this times half the
   /// cluster's horizontal extent (the occluded back of the body); 0 = the mean (paper).
   double occlusion_completion = 0.35;
-  bool use_fov_overlap = true;     ///< displacement analysis only on points seen by both views
+  /// Displacement analysis only on points seen by both views (now and ~d_t ago; the
+  /// paper, 3.1). Off by default: from the moving vehicle a mover entering the view is
+  /// not "observable" until half of it was also in the view d_t ago, which delayed its
+  /// first velocity by ~0.17 s (median) and cost crossing-20 1.2 collisions a world;
+  /// edge_velocity handles the clusters clipped at the image border it guarded against.
+  bool use_fov_overlap = false;
   double min_overlap_fraction = 0.5;  ///< cluster share inside the FOV overlap to be analysed
   int max_tracks = 128;         ///< bound on live tracks (clusters beyond are reported untracked)
   KalmanParams kf;
