@@ -23,6 +23,13 @@ crossers:
   shape: {shape: ellipsoid, size: [0.5, 0.5, 1.8]}
   region: {min: [2, -6, 0.9], max: [18, 6, 0.9]}
 )";
+
+// Steps until a camera frame at or after t (the oracle is refreshed with frames).
+void step_to_frame(Simulator& sim, double t) {
+  bool frame = false;
+  do frame = sim.step().frame;
+  while (sim.now() < t - 1e-9 || !frame);
+}
 }  // namespace
 
 TEST(SimWorld, MotionLawsByHand) {
@@ -237,11 +244,7 @@ obstacles:
   - {shape: box, size: [1, 1, 1], center: [12, 0, 1.2]}
 )");
   Simulator sim(s, SimParams{});
-  auto run_to = [&](double t) {
-    bool frame = false;
-    do frame = sim.step().frame;
-    while (sim.now() < t - 1e-9 || !frame);
-  };
+  auto run_to = [&](double t) { step_to_frame(sim, t); };
   run_to(0.1);
   const auto& o = sim.oracle().obstacles;
   // In view: the static ball ahead (1) and the mover (3); not the one behind or the
@@ -280,11 +283,7 @@ obstacles:
   p.oracle_delay_s = 0.3;
   p.oracle_velocity_scale = 0.5;
   Simulator sim(s, p);
-  auto run_to = [&](double t) {
-    bool frame = false;
-    do frame = sim.step().frame;
-    while (sim.now() < t - 1e-9 || !frame);
-  };
+  auto run_to = [&](double t) { step_to_frame(sim, t); };
   auto has = [&](std::uint32_t id) {
     for (const auto& o : sim.oracle().obstacles)
       if (o.id == id) return true;
