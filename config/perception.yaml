@@ -14,6 +14,8 @@ d_t: 0.2                  # s, interval of the track-point displacement (velocit
 v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
 s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)
 dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
+early_velocity: true      # a new track's first velocity observations over >= kf.maneuver_min_window (as after a
+                          # manoeuvre) until d_t has passed (extension); false: after 0.75 d_t
 static_map_veto: true     # a moving observation of a cluster mostly in the static map does not count
                           # towards dynamic_confirm (a mover merging with or occluding it); false: it counts
 report_unconfirmed_velocity: true  # an unknown track whose last observation moved reports its filter velocity (class stays unknown) while it is confirmed (extension); false: zero

@@ -43,6 +43,7 @@ PerceptionParams paper() {
   p.edge_velocity = false;
   p.track_point_view_correction = false;
   p.use_fov_overlap = true;
+  p.early_velocity = false;
   p.static_map_veto = false;
   p.dynamic_confirm = 2;
   return p;

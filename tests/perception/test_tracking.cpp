@@ -47,6 +47,7 @@ PerceptionParams paper(bool map = false) {
   p.edge_velocity = false;
   p.track_point_view_correction = false;
   p.use_fov_overlap = true;
+  p.early_velocity = false;
   p.static_map_veto = false;
   return p;
 }
@@ -191,8 +192,10 @@ TEST(PerceptionTrackPoint, RecedingObstacleVelocityWithTheProjectDefaults) {
 }
 
 TEST(PerceptionClassification, StaticObstacleIsDroppedAfterScStaticClassifications) {
-  // GIVEN a static 0.6 x 0.6 face 4 m ahead, frames at 30 Hz, map on
+  // GIVEN a static 0.6 x 0.6 face 4 m ahead, frames at 30 Hz, map on, velocity
+  // observations over the paper's d_t window from the start (no early_velocity)
   PerceptionParams p;
+  p.early_velocity = false;
   Perception per(p);
   const Pose cam = camera_pose({0, 0, 1});
   auto frame = [&](int k) {
@@ -419,6 +422,35 @@ TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlid
   EXPECT_NEAR(v_front.y(), 0.91, 0.03);
   EXPECT_NEAR(v_centre.y(), 1.0, 0.03);
   EXPECT_NEAR(v_centre.x(), 0.0, 0.05);
+}
+
+TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterTwoFrames) {
+  // GIVEN a 0.5 x 0.5 face 4 m ahead moving left at 1 m/s from the first frame
+  auto first_obs = [](bool early, Eigen::Vector3d& v) {
+    PerceptionParams p;
+    p.early_velocity = early;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    for (int k = 0; k < 10; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 4.0, -0.5 + 1.0 * t, 1.0, 0.25, 0.25, 0.05, 200, 200, 40);
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      const auto& tracks = per.tracker().tracks();
+      if (tracks.size() == 1 && tracks[0].has_velocity_obs) {
+        v = tracks[0].velocity_obs;
+        return k;
+      }
+    }
+    return -1;
+  };
+  // THEN its first velocity observation comes at frame 2 (0.067 s >=
+  // kf.maneuver_min_window) instead of frame 5 (0.167 s >= 0.75 d_t), and is right
+  Eigen::Vector3d v_early, v_late;
+  EXPECT_EQ(first_obs(true, v_early), 2);
+  EXPECT_EQ(first_obs(false, v_late), 5);
+  EXPECT_NEAR(v_early.y(), 1.0, 0.05);
+  EXPECT_NEAR(v_late.y(), 1.0, 0.05);
 }
 
 TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {

@@ -104,6 +104,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("s_c", p.s_c);
   r.get("dynamic_confirm", p.dynamic_confirm);
   r.get("static_map_veto", p.static_map_veto);
+  r.get("early_velocity", p.early_velocity);
   r.get("report_unconfirmed_velocity", p.report_unconfirmed_velocity);
   r.get("dynamic_release", p.dynamic_release);
   r.get("dynamic_hold_travel", p.dynamic_hold_travel);

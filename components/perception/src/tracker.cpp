@@ -369,6 +369,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.cls = c.static_prior ? ObstacleClass::kStatic : ObstacleClass::kUnknown;
     tr.t_filter = t;
     tr.last_matched = t;
+    // early_velocity: a new track's first velocity observations come from its oldest
+    // sample once that is kf.maneuver_min_window old, as after a manoeuvre, not d_t.
+    if (p_.early_velocity) tr.t_maneuver = t;
     tr.cluster = k;
     if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
     set_observation(tr, c, c.position);

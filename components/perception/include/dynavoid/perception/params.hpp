@@ -81,6 +81,12 @@ struct PerceptionParams {
   double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
   int dynamic_confirm = 6;      ///< consecutive dynamic classifications to become dynamic
+  /// A new track's velocity observations start as after a manoeuvre: from its oldest
+  /// sample once that is kf.maneuver_min_window old (2 frames at 30 Hz), until d_t has
+  /// passed (extension): a mover's first velocity comes ~0.1 s earlier (crossing-20
+  /// detection delay p50 0.34 -> 0.23 s, 0.66 fewer collisions a world). false: the
+  /// first after 0.75 d_t.
+  bool early_velocity = true;
   /// A moving observation of a cluster that lies mostly in the static map's occupied
   /// voxels (its static prior) does not count towards dynamic_confirm: it is a mover
   /// merging with a static obstacle or occluding part of it (extension). false: it counts.
