@@ -35,7 +35,7 @@ struct Track {
   int dynamic_count = 0;  ///< consecutive dynamic classifications (dynamic_confirm)
   TimeS t_filter = 0;     ///< time the filter state refers to
   TimeS last_matched = 0;
-  TimeS t_maneuver = -1e300;  ///< last manoeuvre detected (kf.maneuver_nis)
+  TimeS t_maneuver = -1e300;  ///< last manoeuvre (kf.maneuver_nis), re-identification or birth (early_velocity)
   int coast_misses = 0;       ///< consecutive coasting frames seen through (coast_clear_misses)
   int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
   bool has_velocity_obs = false;             ///< a velocity observation this frame
