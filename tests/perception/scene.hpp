@@ -1,10 +1,12 @@
-// Hand-built scenes for the perception tests: a camera in E and sampled surfaces.
+// Hand-built scenes for the perception tests: a camera in E and sampled surfaces, and
+// the parameters of the paper's method as written.
 #pragma once
 
 #include <cmath>
 #include <vector>
 
 #include "dynavoid/common/types.hpp"
+#include "dynavoid/perception/params.hpp"
 
 namespace perception_test {
 
@@ -68,6 +70,36 @@ inline Cloud cloud_at(double t, std::vector<PointRGB> pts) {
   c.stamp = t;
   c.points = std::move(pts);
   return c;
+}
+
+/// The paper's method as written, without this project's additions (each is a
+/// switch, tested on its own in test_estimator.cpp): observed position = cluster
+/// mean, track point = centre of the n_c closest points, no count guard, no second
+/// gate, coasting for t_kf, no manoeuvre reset, no release of a dynamic track, the
+/// paper's FOV overlap; the static map only with `map`.
+inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
+  dynavoid::perception::PerceptionParams p;
+  p.static_map.enabled = map;
+  p.occlusion_completion = 0;
+  p.position_vertical_from_aabb = false;
+  p.track_point_bearing = dynavoid::perception::TrackPointBearing::kClosest;
+  p.max_count_change = 0;
+  p.gate_last_observation = false;
+  p.coast_clear_misses = 0;
+  p.kf.maneuver_nis = 0;
+  p.dynamic_release = 0;
+  p.dynamic_hold_travel = 0;
+  p.reid_max_feature_distance = 0;
+  p.position_update_without_velocity = false;
+  p.track_point_depth_fraction = 0;
+  p.kf.accel_input = false;
+  p.size_hold_time = 0;
+  p.edge_velocity = false;
+  p.track_point_view_correction = false;
+  p.use_fov_overlap = true;
+  p.early_velocity = false;
+  p.static_map_veto = false;
+  return p;
 }
 
 }  // namespace perception_test

@@ -22,29 +22,10 @@ using namespace perception_test;
 namespace {
 constexpr double kFrame = 1.0 / 30.0;
 
-// Everything of this project off (the paper as written), no map.
+// Everything of this project off (the paper as written), no map; a track is dynamic
+// after 2 dynamic classifications.
 PerceptionParams paper() {
-  PerceptionParams p;
-  p.static_map.enabled = false;
-  p.occlusion_completion = 0;
-  p.position_vertical_from_aabb = false;
-  p.track_point_bearing = TrackPointBearing::kClosest;
-  p.max_count_change = 0;
-  p.gate_last_observation = false;
-  p.coast_clear_misses = 0;
-  p.kf.maneuver_nis = 0;
-  p.dynamic_release = 0;
-  p.dynamic_hold_travel = 0;
-  p.reid_max_feature_distance = 0;
-  p.position_update_without_velocity = false;
-  p.track_point_depth_fraction = 0;
-  p.kf.accel_input = false;
-  p.size_hold_time = 0;
-  p.edge_velocity = false;
-  p.track_point_view_correction = false;
-  p.use_fov_overlap = true;
-  p.early_velocity = false;
-  p.static_map_veto = false;
+  PerceptionParams p = paper_method();
   p.dynamic_confirm = 2;
   return p;
 }

@@ -23,35 +23,6 @@ PerceptionParams no_map() {
   return p;
 }
 
-// The paper's method as written, without this project's additions (each is a
-// switch, tested on its own in test_estimator.cpp): observed position = cluster
-// mean, track point = centre of the n_c closest points, no count guard, no second
-// gate, coasting for t_kf, no manoeuvre reset, no release of a dynamic track.
-PerceptionParams paper(bool map = false) {
-  PerceptionParams p;
-  p.static_map.enabled = map;
-  p.occlusion_completion = 0;
-  p.position_vertical_from_aabb = false;
-  p.track_point_bearing = TrackPointBearing::kClosest;
-  p.max_count_change = 0;
-  p.gate_last_observation = false;
-  p.coast_clear_misses = 0;
-  p.kf.maneuver_nis = 0;
-  p.dynamic_release = 0;
-  p.dynamic_hold_travel = 0;
-  p.reid_max_feature_distance = 0;
-  p.position_update_without_velocity = false;
-  p.track_point_depth_fraction = 0;
-  p.kf.accel_input = false;
-  p.size_hold_time = 0;
-  p.edge_velocity = false;
-  p.track_point_view_correction = false;
-  p.use_fov_overlap = true;
-  p.early_velocity = false;
-  p.static_map_veto = false;
-  return p;
-}
-
 const Obstacle* find_id(const ObstacleSet& s, std::uint32_t id) {
   for (const auto& o : s.obstacles)
     if (o.id == id) return &o;
@@ -90,7 +61,7 @@ TEST(PerceptionMatching, CrossingObstaclesStayMatchedWithFeatureVector) {
   // each cluster is nearer (0.54 m) to the other's predicted position than to its
   // own (0.8 m), both inside d_m = 0.9 m
   for (const bool use_fv : {true, false}) {
-    PerceptionParams p = paper();
+    PerceptionParams p = paper_method();
     p.use_feature_vector = use_fv;
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
@@ -142,7 +113,7 @@ TEST(PerceptionTrackPoint, RecedingObstacleVelocityFromTrackPointNotMean) {
   double vx_tp = 0, vx_mean = 0;
   for (const bool use_tp : {true, false}) {
     // GIVEN a box receding at 1 m/s whose visible side grows (Fig. 4)
-    PerceptionParams p = paper();
+    PerceptionParams p = paper_method();
     p.use_track_point = use_tp;
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
@@ -264,7 +235,7 @@ TEST(PerceptionClassification, StaticObstacleIsDroppedAfterScStaticClassificatio
 
 TEST(PerceptionClassification, MovingObstacleIsDynamicThenCoastsForTkf) {
   // GIVEN a 0.5 x 0.5 face 4 m ahead moving left at 1 m/s for ~1 s
-  Perception per(paper());
+  Perception per(paper_method());
   const Pose cam = camera_pose({0, 0, 1});
   const int last = 29;
   for (int k = 0; k <= last; ++k) {
@@ -487,7 +458,7 @@ TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {
 }
 
 TEST(PerceptionRobustness, EmptySingleNanAndInvalidInput) {
-  Perception per(paper(true));
+  Perception per(paper_method(true));
   const Pose cam = camera_pose({0, 0, 1});
   // GIVEN an empty cloud THEN nothing is reported and it is counted
   EXPECT_TRUE(per.process(cloud_at(0.0, {}), cam, intrinsics()).obstacles.empty());
