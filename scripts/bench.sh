@@ -56,8 +56,9 @@ if [ "$PAPER" = 1 ]; then
   }
   run crossing-oracle-dynamic config/scenarios/crossing-20.yaml
   run crossing-oracle-static config/scenarios/crossing-20.yaml --set planner.mode=static
-  run crossing-pipeline config/scenarios/crossing-20.yaml --set scenario.perception=pipeline \
-      --set sim.clock_period_s=0.001  # 1 ms clock: e2e latency resolved to the millisecond
+  # The nodes' clock advances between clock samples: e2e is resolved below a
+  # millisecond at the default 10 ms clock, which the CPU figures include.
+  run crossing-pipeline config/scenarios/crossing-20.yaml --set scenario.perception=pipeline
   run hover-full config/scenarios/perception-hover.yaml
   run hover-no-feature config/scenarios/perception-hover.yaml --set perception.use_feature_vector=false
   run hover-no-trackpoint config/scenarios/perception-hover.yaml --set perception.use_track_point=false

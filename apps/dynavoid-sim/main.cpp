@@ -43,7 +43,9 @@ namespace {
 struct SimNodeParams {
   sim::SimParams sim;
   std::string px4_namespace;         ///< "" -> rt/fmu/..., "uav1" -> rt/uav1/fmu/...
-  double clock_period_s = 0.002;     ///< s of sim time between clock samples
+  /// s of sim time between clock samples. Nodes advance their clock between samples
+  /// (runtime::Clock), so this sets the cost of the topic, not the time resolution.
+  double clock_period_s = 0.01;
   bool publish_camera_in_oracle = false;  ///< render camera/rgbd also in oracle runs
   double real_time_factor = 0;       ///< > 0 overrides the scenario's
   /// s of sim time between a frame's exposure (its stamp) and its publication on
@@ -393,12 +395,11 @@ int main(int argc, char** argv) {
           ctx.diag().count("frames");
         }
         publish_held();
-        if (simulator.now() >= next_clock) {
+        if (simulator.now() >= next_clock - 1e-9) {
           publish_clock();
           next_clock = simulator.now() + params.clock_period_s;
         }
       }
-      publish_clock();
     });
     return ctx.run();
   });

@@ -152,6 +152,41 @@ TEST(RuntimeClock, SimClockFollowsSamplesAndNeverGoesBack) {
   EXPECT_DOUBLE_EQ(c.now_s(), 1.5);
 }
 
+TEST(RuntimeClock, SimClockAdvancesBetweenSamplesAtTheirRateButNotPastTheNext) {
+  using std::chrono::milliseconds;
+  Clock c(true);
+  const auto a = std::chrono::steady_clock::now();
+  // A 10 ms clock topic arriving in real time.
+  for (int i = 0; i <= 10; ++i) c.set_sim_time(milliseconds(1000 + 10 * i), a + milliseconds(10 * i));
+  const auto last = a + milliseconds(100);
+  EXPECT_NEAR(c.rate(), 1.0, 1e-9);
+  EXPECT_EQ(c.now_at(last).count(), Nanos(milliseconds(1100)).count());
+  EXPECT_EQ(c.now_at(last + milliseconds(4)).count(), Nanos(milliseconds(1104)).count());
+  // The next sample is late (a stalled sim): the time holds at its expected value.
+  EXPECT_EQ(c.now_at(last + milliseconds(30)).count(), Nanos(milliseconds(1110)).count());
+  // ... and does not go back when the late sample brings exactly that time.
+  EXPECT_TRUE(c.set_sim_time(milliseconds(1110), last + milliseconds(30)));
+  EXPECT_EQ(c.now_at(last + milliseconds(30)).count(), Nanos(milliseconds(1110)).count());
+  EXPECT_LT(c.rate(), 1.0);  // 10 ms of sim in 30 ms of steady time pulls the rate down
+}
+
+TEST(RuntimeClock, SimClockFollowsASlowSimAndTimesItsDeadlines) {
+  using std::chrono::milliseconds;
+  Clock c(true);
+  const auto a = std::chrono::steady_clock::now();
+  // real_time_factor 0.5: 10 ms of sim time every 20 ms.
+  for (int i = 0; i <= 40; ++i) c.set_sim_time(milliseconds(10 * i), a + milliseconds(20 * i));
+  EXPECT_NEAR(c.rate(), 0.5, 1e-3);
+  const auto last = a + milliseconds(800);
+  EXPECT_NEAR(static_cast<double>(c.now_at(last + milliseconds(10)).count()), 405e6, 0.1e6);
+  // A deadline 4 ms of sim time ahead is 8 ms of steady time away.
+  const Nanos now = c.now();  // never behind what now_at gave: 405 ms
+  EXPECT_NEAR(static_cast<double>(c.until(now + milliseconds(4)).count()), 8e6, 0.1e6);
+  EXPECT_EQ(c.until(now - milliseconds(1)).count(), 0);
+  // Past the next sample: that sample, not a timeout, wakes the loop.
+  EXPECT_GE(c.until(milliseconds(400 + 11)), std::chrono::minutes(1));
+}
+
 namespace {
 struct FakeTime {
   int32_t s = 0;

@@ -204,19 +204,17 @@ std::uint64_t Loop::run() {
   std::uint64_t passes = 0;
   dds::ConditionSeq active;
   while (!stopping_.load()) {
-    // Wake at the next timer deadline (system time) or often enough to follow the
-    // sim clock, whose samples also wake us.
+    // Wake at the next timer deadline. With sim time the clock reader is attached
+    // to the waitset too: between its samples the clock advances at the measured
+    // rate (Clock::now), so timers fire on time without a fast clock topic.
     std::chrono::nanoseconds wait = std::chrono::milliseconds(100);
-    if (clock_.use_sim_time()) {
-      wait = std::chrono::milliseconds(5);
-    } else if (!timers_.empty()) {
-      const Nanos now = clock_.now();
+    if (clock_.valid()) {
       for (const auto& t : timers_) {
         if (!t.started) {
           wait = std::chrono::nanoseconds(0);
           break;
         }
-        wait = std::min<std::chrono::nanoseconds>(wait, std::max(Nanos(0), t.next - now));
+        wait = std::min<std::chrono::nanoseconds>(wait, clock_.until(t.next));
       }
     }
     if (wait.count() > 0) {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <mutex>
 
 namespace dynavoid::runtime {
 
@@ -17,7 +18,12 @@ class Clock {
   explicit Clock(bool use_sim_time = false) : sim_(use_sim_time) {}
 
   bool use_sim_time() const { return sim_; }
-  /// Current time. With sim time: the latest `clock` sample (0 before the first).
+  /// Current time. With sim time: the latest `clock` sample (0 before the first),
+  /// advanced between samples at the rate the samples arrive (sim seconds per
+  /// steady second, measured), but never past the next sample's expected time
+  /// (latest + the last sample interval). So a slow or stalled sim holds the time,
+  /// and a 10 ms clock topic still gives stamps and timers sub-millisecond
+  /// resolution. Never goes back.
   Nanos now() const;
   double now_s() const { return std::chrono::duration<double>(now()).count(); }
   /// With sim time: true once a clock sample arrived. Always true otherwise.
@@ -25,11 +31,26 @@ class Clock {
   /// Feeds a `clock` sample. Time never goes back: an older sample is ignored and
   /// false returned.
   bool set_sim_time(Nanos t);
+  /// Same, with the steady-clock time the sample arrived at (tests).
+  bool set_sim_time(Nanos t, std::chrono::steady_clock::time_point arrived);
+  /// Current time as now() would give it at steady time `at` (tests).
+  Nanos now_at(std::chrono::steady_clock::time_point at) const;
+  /// Steady-clock duration until node time reaches `t` at the current rate: 0 when
+  /// reached; for sim time, an hour when `t` lies past the next sample's expected
+  /// time (that sample, not a timeout, should wake the caller).
+  Nanos until(Nanos t) const;
+  /// Sim seconds per steady second measured from the samples (1 on the system clock).
+  double rate() const;
 
  private:
   bool sim_;
-  std::atomic<std::int64_t> sim_ns_{0};
   std::atomic<bool> sim_valid_{false};
+  mutable std::mutex m_;
+  std::int64_t sim_ns_ = 0;          ///< latest sample
+  std::int64_t interval_ns_ = 0;     ///< sim time between the two latest samples
+  std::chrono::steady_clock::time_point arrived_{};
+  double rate_ = 1.0;                ///< sim ns per steady ns, smoothed
+  mutable std::int64_t returned_ns_ = 0;  ///< latest value now() gave (monotonic)
 };
 
 /// Conversions between durations and the {int32 sec; uint32 nanosec} message stamp.
