@@ -17,7 +17,9 @@ dynamic_confirm: 6        # consecutive dynamic classifications before a track i
 early_velocity: true      # a new track's first velocity observations over >= kf.maneuver_min_window (as after a
                           # manoeuvre) until d_t has passed (extension); false: after 0.75 d_t
 static_map_veto: true     # a moving observation of a cluster mostly in the static map does not count
-                          # towards dynamic_confirm (a mover merging with or occluding it); false: it counts
+                          # towards dynamic_confirm (a mover merging with or occluding it), a dynamic track
+                          # coasts through a merge with one (a cluster bigger than its own by max_count_change),
+                          # and no lost dynamic track is continued on one; false: it counts
 report_unconfirmed_velocity: true  # an unknown track whose last observation moved reports its filter velocity (class stays unknown) while it is confirmed (extension); false: zero
 dynamic_release: 3        # consecutive static classifications that make a dynamic track static
                           # again (then S_c applies); 0: dynamic while tracked
@@ -28,6 +30,9 @@ reid_max_feature_distance: 0.2  # re-identification: an unmatched cluster this c
                           # than reid_time ago) within reid_gate continues it; 0: off
 reid_gate: 2.0            # m, around the lost track's prediction or last observation
 reid_time: 1.0            # s, how long a deleted dynamic track can be re-identified
+reid_duplicate_color_distance: 0.1  # an unmatched dynamic track takes the cluster of an unconfirmed track
+                          # born since its last match, within reid_gate, this close in colour mean (a mover
+                          # split by an occluder comes back beside its own track); 0: off
 position_update_without_velocity: true  # a matched cluster without a velocity observation
                           # still corrects the filter's position; false: prediction (eq. 6)
 use_feature_vector: true  # match by feature distance (eq. 1) inside the d_m gate; false: nearest
@@ -46,7 +51,10 @@ track_point_view_correction: true  # velocity of the point behind the track poin
 edge_velocity: true       # an image edge of the cluster hidden at either end of the pair, the other free
                           # at both: velocity across the view from the free edge (extension); false: the track point
 edge_occluders: false     # an edge is hidden by the image border; true: also by a nearer surface just beyond it
-edge_occluder_margin: 0.3 # m, (edge_occluders) a nearer surface is this much in front of the cluster
+edge_occluder_margin: 0.3 # m, (edge_occluders, occlusion_velocity) a nearer surface is this much in front of the cluster
+occlusion_velocity: true  # a pair the count guard rejects still gives a velocity when an occluder or the border hides
+                          # one edge and the other is free (it went behind the occluder or came out): across from that edge
+occlusion_velocity_noise: 9.0  # their velocity observation noise: kf.r_diag's velocity part times this (s.d. x3)
 gate_last_observation: true   # matching gate d_m also around the last observed position
 coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
                           # before it is deleted ahead of t_kf; 0: coast for t_kf (paper)

@@ -2,7 +2,8 @@
 // against hand-built clusters and with the switch off as the reference:
 // track point bearing, observed-position completion, count guard, second gate,
 // manoeuvre reset, dynamic release, seen-through coasting deletion, eq. 2's
-// acceleration input, the extent hold.
+// acceleration input, the extent hold, the duplicate take-over, occlusion velocity
+// and the merge veto.
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -720,4 +721,189 @@ TEST(PerceptionEstimator, ExtentHoldKeepsAClippedObstaclesSize) {
     }
     ASSERT_EQ(per.tracker().counters().created, 1u) << hold;
   }
+}
+
+namespace {
+// A hand-made cluster at y on the 4 m line, its feature vector given.
+ClusterObservation cluster_at(double y, const FeatureVector& f, std::uint32_t count) {
+  ClusterObservation c;
+  c.position = c.track_point = c.overlap_mean = Eigen::Vector3d(4.0, y, 1.0);
+  c.has_track_point = c.observable = true;
+  c.point_count = count;
+  c.feature = f;
+  return c;
+}
+
+struct DuplicateResult {
+  std::uint32_t mover_id = 0;  ///< the dynamic track before the split
+  std::uint32_t owner_id = 0;  ///< the track the re-joined cluster went to
+  std::uint64_t taken_over = 0;
+  std::size_t tracks = 0;
+};
+
+// A mover at 1 m/s (dynamic after 6 frames), hidden for 5 frames, comes back in two
+// pieces for one frame (split by an occluder): its track takes the piece nearer its
+// own features, a new track starts on the other. The next frame it is whole again,
+// with the other piece's size features: the new track wins it by feature distance.
+DuplicateResult run_duplicate(double color_distance, bool other_colour) {
+  PerceptionParams p;
+  p.reid_duplicate_color_distance = color_distance;
+  p.max_count_change = 0;
+  Tracker tracker(p);
+  FeatureVector whole{0.15, 0.02, 0.1, 0.01, 0.05, 0.8, 0.8, 0.2, 0.01, 0.01, 0.01};
+  FeatureVector piece_a = whole, piece_b = whole;
+  piece_a[0] = 0.1, piece_a[1] = 0.01;   // the bigger piece: near the whole body's size
+  piece_b[0] = 0.03, piece_b[1] = 0.002, piece_b[4] = 0.01;  // a sliver
+  if (other_colour) piece_b[5] = 0.2, piece_b[7] = 0.8;       // ... of another obstacle
+  DuplicateResult r;
+  for (int k = 0; k <= 24; ++k) {
+    const double t = k * kFrame, y = -1.0 + t;
+    std::vector<ClusterObservation> cs;
+    if (k < 16) {
+      cs.push_back(cluster_at(y, whole, 300));
+    } else if (k == 21) {
+      cs.push_back(cluster_at(y - 0.2, piece_a, 200));
+      cs.push_back(cluster_at(y + 0.25, piece_b, 60));
+    } else if (k > 21) {
+      FeatureVector rejoined = piece_b;
+      rejoined[0] = 0.05;
+      cs.push_back(cluster_at(y, rejoined, 260));
+    }
+    tracker.step(t, cs);
+    if (k == 15) {
+      for (const auto& tr : tracker.tracks())
+        if (tr.cls == ObstacleClass::kDynamic) r.mover_id = tr.id;
+    }
+    if (k == 22 && !tracker.matches().empty()) r.owner_id = tracker.matches()[0];
+  }
+  r.taken_over = tracker.counters().duplicates_taken_over;
+  r.tracks = tracker.tracks().size();
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, ADynamicTrackTakesBackItsMoverFromTheTrackItSplitInto) {
+  // WHEN the take-over is off THEN the re-joined mover goes to the new track, and
+  // the dynamic one coasts beside it (two tracks for one mover)
+  const DuplicateResult off = run_duplicate(0.0, false);
+  ASSERT_NE(off.mover_id, 0u);
+  EXPECT_NE(off.owner_id, off.mover_id);
+  EXPECT_EQ(off.taken_over, 0u);
+  EXPECT_EQ(off.tracks, 2u);
+  // WHEN on THEN the dynamic track takes it back and the new one is dropped
+  const DuplicateResult on = run_duplicate(0.1, false);
+  EXPECT_EQ(on.owner_id, on.mover_id);
+  EXPECT_EQ(on.taken_over, 1u);
+  EXPECT_EQ(on.tracks, 1u);
+  // WHEN the piece has another colour (another obstacle) THEN it keeps its own track
+  const DuplicateResult other = run_duplicate(0.1, true);
+  EXPECT_NE(other.owner_id, other.mover_id);
+  EXPECT_EQ(other.taken_over, 0u);
+}
+
+namespace {
+struct EmergeResult {
+  double t_dynamic = -1;  ///< first frame the mover is reported dynamic
+  double vy = NAN;        ///< its reported velocity at t = 0.9 s
+  std::uint64_t occlusion_observations = 0;
+};
+
+// A 1 m wide yellow face 4 m ahead comes out at 1 m/s (-y) from behind a green face
+// 2.5 m ahead (y 0.3 to 1.3: its shadow at 4 m starts at y = 0.48). Its visible part
+// grows from t = 0.12 s to 1.12 s, by more than the count guard's share over every
+// d_t; its -y edge is free, its +y edge lies against the nearer face.
+EmergeResult run_emerge(bool occlusion) {
+  PerceptionParams p;
+  p.occlusion_velocity = occlusion;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  EmergeResult r;
+  for (int k = 0; k <= 33; ++k) {
+    const double t = k * kFrame, yc = 1.1 - 1.0 * t;
+    std::vector<PointRGB> face, pts;
+    add_front_face(pts, 2.5, 0.8, 1.0, 0.5, 0.6, 0.05, 90, 160, 90);
+    add_front_face(face, 4.0, yc, 1.0, 0.5, 0.4, 0.05, 200, 200, 40);
+    for (const auto& q : face)
+      if (q.y * 2.5 / 4.0 < 0.3) pts.push_back(q);  // not behind the nearer face
+    const auto& out = per.process(cloud_at(t, pts), cam, intrinsics());
+    for (const auto& o : out.obstacles) {
+      if (o.point_count == 0 || o.position.x() < 3.5) continue;
+      if (o.cls == ObstacleClass::kDynamic && r.t_dynamic < 0) r.t_dynamic = t;
+      if (k == 27) r.vy = o.velocity.y();
+    }
+  }
+  r.occlusion_observations = per.tracker().counters().occlusion_observations;
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, OcclusionVelocityFollowsAMoverComingOutFromBehindAnOccluder) {
+  // WHEN the count guard alone decides THEN every pair is rejected: no velocity
+  // while it comes out, and it is not dynamic
+  const EmergeResult guard = run_emerge(false);
+  EXPECT_LT(guard.t_dynamic, 0);
+  EXPECT_EQ(guard.occlusion_observations, 0u);
+  // WHEN occlusion pairs count THEN it is dynamic within 0.6 s of appearing, at the
+  // speed of its free edge, not of its visible part's centre (0.5 m/s)
+  const EmergeResult occ = run_emerge(true);
+  EXPECT_GT(occ.occlusion_observations, 0u);
+  EXPECT_GT(occ.t_dynamic, 0.12);
+  EXPECT_LT(occ.t_dynamic, 0.75);
+  EXPECT_NEAR(occ.vy, -1.0, 0.2);
+  std::printf("emerging: dynamic at %.3f s, vy %.2f m/s, %llu occlusion observations\n", occ.t_dynamic,
+              occ.vy, static_cast<unsigned long long>(occ.occlusion_observations));
+}
+
+namespace {
+// A mover at 1 m/s (dynamic after 6 frames) merges for 10 frames with a mapped
+// obstacle 0.4 m beside its way: one cluster, three times its size, centred between
+// them and lying in the static map (static_prior). Returns the largest distance
+// between the mover's reported position and its own centre during the merge, and
+// whether its track was matched to the merged cluster.
+std::pair<double, bool> run_merge(bool veto) {
+  PerceptionParams p;
+  p.static_map_veto = veto;  // with the default count guard: "much bigger" is its share
+  Tracker tracker(p);
+  FeatureVector mover{0.08, 0.02, 0.02, 0.01, 0.01, 0.8, 0.8, 0.2, 0.01, 0.01, 0.01};
+  FeatureVector merged{0.24, 0.05, 0.1, 0.02, 0.05, 0.65, 0.65, 0.4, 0.02, 0.02, 0.02};
+  std::uint32_t id = 0;
+  double worst = 0;
+  bool took = false;
+  for (int k = 0; k < 30; ++k) {
+    const double t = k * kFrame, y = -1.0 + t;
+    const bool merging = k >= 15 && k < 25;
+    std::vector<ClusterObservation> cs;
+    if (merging) {
+      ClusterObservation c = cluster_at(y + 0.4 * 2.0 / 3.0, merged, 480);
+      c.static_prior = true;
+      cs.push_back(c);
+    } else {
+      cs.push_back(cluster_at(y, mover, 160));
+    }
+    tracker.step(t, cs);
+    if (k == 14)
+      for (const auto& tr : tracker.tracks())
+        if (tr.cls == ObstacleClass::kDynamic) id = tr.id;
+    if (!merging) continue;
+    took = took || (!tracker.matches().empty() && tracker.matches()[0] == id);
+    std::vector<Obstacle> out;
+    tracker.report(out);
+    for (const auto& o : out)
+      if (o.id == id) worst = std::max(worst, (o.position - Eigen::Vector3d(4.0, y, 1.0)).norm());
+  }
+  EXPECT_NE(id, 0u) << "the mover was dynamic before the merge";
+  return {worst, took};
+}
+}  // namespace
+
+TEST(PerceptionEstimator, ADynamicTrackCoastsThroughAMergeWithAMappedObstacle) {
+  // WITHOUT the veto the mover's track takes the merged cluster and is pulled
+  // towards the obstacle's side
+  const auto [without, took_without] = run_merge(false);
+  EXPECT_TRUE(took_without);
+  EXPECT_GT(without, 0.15);
+  // WITH it the track coasts through the merge on the mover's way
+  const auto [with, took_with] = run_merge(true);
+  EXPECT_FALSE(took_with);
+  EXPECT_LT(with, 0.05);
 }

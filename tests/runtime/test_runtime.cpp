@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "dynavoid/runtime/clock.hpp"
@@ -46,7 +47,11 @@ void read(ParamReader& r, DemoParams& p) {
 }
 
 DemoParams load(const std::string& yaml, std::vector<std::string> sets = {}) {
-  const std::string path = ::testing::TempDir() + "/demo.yaml";
+  // One file per test: ctest runs each test as its own process, in parallel.
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string dir = ::testing::TempDir() + "/" + info->test_suite_name() + "." + info->name();
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/demo.yaml";
   std::ofstream(path) << yaml;
   CommonOptions o;
   o.config = path;

@@ -12,6 +12,12 @@ double feature_distance(const FeatureVector& a, const FeatureVector& b) {
   return std::sqrt(s);
 }
 
+double color_distance(const FeatureVector& a, const FeatureVector& b) {
+  double s = 0;
+  for (int i = 5; i < 8; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s);
+}
+
 namespace {
 inline double clip01(double v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
 }  // namespace

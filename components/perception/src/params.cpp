@@ -53,6 +53,8 @@ Validation PerceptionParams::validate() const {
       require_non_negative("reid_max_feature_distance", reid_max_feature_distance),
       require_positive("reid_gate", reid_gate),
       require_positive("reid_time", reid_time),
+      require_positive("occlusion_velocity_noise", occlusion_velocity_noise),
+      require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
       require_non_negative("edge_occluder_margin", edge_occluder_margin),
@@ -112,6 +114,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("reid_gate", p.reid_gate);
   r.get("position_update_without_velocity", p.position_update_without_velocity);
   r.get("reid_time", p.reid_time);
+  r.get("reid_duplicate_color_distance", p.reid_duplicate_color_distance);
   r.get("use_feature_vector", p.use_feature_vector);
   r.get("use_track_point", p.use_track_point);
   if (r.has("track_point_bearing")) {
@@ -130,6 +133,8 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("track_point_view_correction", p.track_point_view_correction);
   r.get("edge_occluders", p.edge_occluders);
   r.get("edge_occluder_margin", p.edge_occluder_margin);
+  r.get("occlusion_velocity", p.occlusion_velocity);
+  r.get("occlusion_velocity_noise", p.occlusion_velocity_noise);
   r.get("count_guard_max_camera_speed", p.count_guard_max_camera_speed);
   r.get("count_guard_max_camera_rate", p.count_guard_max_camera_rate);
   r.get("gate_last_observation", p.gate_last_observation);

@@ -20,6 +20,7 @@ inline double ms_since(Clock::time_point& t0) {
 void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthImage& depth,
                        int cell_px, float margin, bool occluders) {
   c.edge_hidden = {false, false};
+  c.edge_occluded = {false, false};
   if (!(c.u_hi >= c.u_lo) || !c.has_track_point) return;
   const float cell = static_cast<float>(cell_px);
   const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
@@ -34,14 +35,14 @@ void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthIm
       c.edge_hidden[e] = true;
       continue;
     }
-    if (!occluders) continue;
     const float dir = e == 0 ? -1.0f : 1.0f;
     bool hidden = false;
     for (float v = v0; v <= v1 + cell && !hidden; v += cell) {
       const float vv = std::min(v, v1);
       hidden = depth.min_depth(u + dir, vv) < z_front || depth.min_depth(u + dir * cell, vv) < z_front;
     }
-    c.edge_hidden[e] = hidden;
+    c.edge_occluded[e] = hidden;
+    c.edge_hidden[e] = occluders && hidden;
   }
 }
 

@@ -43,6 +43,7 @@ void Tracker::predict(TimeS t) {
     tr.t_filter = std::max(tr.t_filter, t);
     tr.cluster = -1;
     tr.has_velocity_obs = false;
+    tr.occlusion_obs = false;
   }
 }
 
@@ -58,6 +59,13 @@ void Tracker::associate(const std::vector<ClusterObservation>& clusters) {
       // past a sudden reversal or stop still finds its obstacle.
       if (p_.gate_last_observation) d2 = std::min(d2, (clusters[k].position - last).squaredNorm());
       if (!(d2 < gate2)) continue;
+      // A dynamic track does not take a cluster lying in the static map that is much
+      // bigger than its own: that is the mover merged with a mapped obstacle, and the
+      // merged cluster's centre is the obstacle's, not the mover's. It coasts through.
+      if (p_.static_map_veto && clusters[k].static_prior &&
+          tracks_[i].cls == ObstacleClass::kDynamic && p_.max_count_change > 0 &&
+          clusters[k].point_count > (1.0 + p_.max_count_change) * tracks_[i].point_count)
+        continue;
       const double cost = p_.use_feature_vector
                               ? feature_distance(tracks_[i].feature, clusters[k].feature)
                               : std::sqrt(d2);
@@ -159,6 +167,12 @@ std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window
   return AccelFit{c.row(2).transpose(), rss / (n - 3) * m_inv(2, 2), eig.eigenvectors().col(2)};
 }
 
+TrackSample sample_of(TimeS t, const ClusterObservation& c) {
+  TrackSample s{t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray};
+  s.edge_occluded = c.edge_occluded;
+  return s;
+}
+
 // True when the track point moved more than `travel` between the oldest kept
 // sample and the newest (dynamic_hold_travel; false when off or too few samples).
 bool travelled(const Track& tr, double travel) {
@@ -171,6 +185,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
   to_map_.clear();
   retired_.clear();
   if (cluster_track_.size() != clusters.size()) associate(clusters);
+  take_over_duplicates(t, clusters);
   const double v_dy = p_.v_dy;
   for (auto& tr : tracks_) {
     if (tr.cluster < 0) {
@@ -215,11 +230,20 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
       };
       // edge_velocity: an edge hidden at either end and the other free at both.
+      // occlusion_velocity: a pair the count guard rejects is used when an occluder
+      // (or the border) hides one edge and the other is free: the count changed as the
+      // obstacle went behind it or came out, not by a merge or split.
+      const bool count_rejected = best >= 0 && !count_ok(tr.sample(best));
+      const bool by_occlusion = count_rejected && p_.occlusion_velocity;
       int free_edge = -1;
       Eigen::Vector3d across = Eigen::Vector3d::Zero();
       if (best >= 0 && p_.edge_velocity && p_.use_track_point) {
         const TrackSample& s = tr.sample(best);
-        const bool hidden[2] = {s.edge_hidden[0] || c.edge_hidden[0], s.edge_hidden[1] || c.edge_hidden[1]};
+        bool hidden[2];
+        for (int e = 0; e < 2; ++e) {
+          hidden[e] = s.edge_hidden[e] || c.edge_hidden[e];
+          if (by_occlusion) hidden[e] = hidden[e] || s.edge_occluded[e] || c.edge_occluded[e];
+        }
         if (hidden[0] != hidden[1]) free_edge = hidden[0] ? 1 : 0;
         // The view's horizontal across direction at the cluster: edge to edge.
         across = c.edge[1] - c.edge[0];
@@ -227,8 +251,11 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         if (across.norm() < 1e-3) free_edge = -1;
         else across.normalize();
       }
-      if (best >= 0 && !count_ok(tr.sample(best))) ++counters_.count_change_rejected;
-      if (best >= 0 && count_ok(tr.sample(best))) {
+      const bool occlusion_pair = by_occlusion && free_edge >= 0;
+      if (count_rejected && !occlusion_pair) ++counters_.count_change_rejected;
+      if (best >= 0 && (!count_rejected || occlusion_pair)) {
+        if (occlusion_pair) ++counters_.occlusion_observations;
+        tr.occlusion_obs = occlusion_pair;
         const TrackSample& s = tr.sample(best);
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
@@ -250,7 +277,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         tr.has_velocity_obs = true;
         obs_age = t - s.t;
       }
-      tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
+      tr.push(sample_of(t, c));
       // From a moving camera the track point's surface offset changes with range and
       // view, which the fit reads as acceleration: only while the camera is slow.
       const bool camera_slow = p_.kf.accel_max_camera_speed <= 0 ||
@@ -280,20 +307,23 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       const bool moving = tr.velocity_obs.norm() > v_dy;
       Vec6 z;
       z << c.position, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
+      // An occlusion pair's velocity is noisier (a free edge swings with the limbs).
+      Mat6 r = r_;
+      if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
       if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic) {
         // Manoeuvre: a velocity innovation beyond the gate (normalised innovation
         // squared, 3 dof) means the constant-velocity model broke (a turn, a stop, a
         // reversal); the filter's covariance is reset towards the initial one so that
         // it follows the observation instead of lagging behind it.
         const Eigen::Vector3d dv = tr.velocity_obs - tr.kf.velocity();
-        const Eigen::Matrix3d s_vv = tr.kf.P().block<3, 3>(3, 3) + r_.block<3, 3>(3, 3);
+        const Eigen::Matrix3d s_vv = tr.kf.P().block<3, 3>(3, 3) + r.block<3, 3>(3, 3);
         if (dv.dot(s_vv.ldlt().solve(dv)) > p_.kf.maneuver_nis) {
           tr.kf.reset_covariance(p0_);
           tr.t_maneuver = t;
           ++counters_.maneuvers;
         }
       }
-      tr.kf.update(z, r_);           // eq. 4-6
+      tr.kf.update(z, r);           // eq. 4-6
       // A cluster lying mostly in the static map's occupied voxels is a static
       // obstacle; its motion is a mover merging with it or occluding part of it, so
       // it does not count towards dynamic_confirm (static_map_veto).
@@ -369,11 +399,12 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.cls = c.static_prior ? ObstacleClass::kStatic : ObstacleClass::kUnknown;
     tr.t_filter = t;
     tr.last_matched = t;
+    tr.born = t;
     // early_velocity: a new track's first velocity observations come from its oldest
     // sample once that is kf.maneuver_min_window old, as after a manoeuvre, not d_t.
     if (p_.early_velocity) tr.t_maneuver = t;
     tr.cluster = k;
-    if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
+    if (c.observable) tr.push(sample_of(t, c));
     set_observation(tr, c, c.position);
     hold_extent(tr, t, p_.size_hold_time);
     tracks_.push_back(tr);
@@ -392,6 +423,9 @@ void Tracker::remember_lost(const Track& tr) {
 bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   // Re-identification is by the feature vector: off with use_feature_vector false.
   if (p_.reid_max_feature_distance <= 0 || !p_.use_feature_vector) return false;
+  // A cluster lying in the static map is the mapped obstacle (static_map_veto), not a
+  // mover that passed in front of it or behind it.
+  if (p_.static_map_veto && c.static_prior) return false;
   // Candidates: coasting dynamic tracks (index >= 0) and lost ones (-1 - index).
   int best = 0;
   double best_d = p_.reid_max_feature_distance;
@@ -434,11 +468,65 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   tr.has_velocity_obs = false;
   cluster_track_[k] = best - 1;
   match_id_[k] = tr.id;
-  if (c.observable) tr.push({t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray});
+  if (c.observable) tr.push(sample_of(t, c));
   set_observation(tr, c, c.position);
   hold_extent(tr, t, p_.size_hold_time);
   ++counters_.reidentified;
   return true;
+}
+
+void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation>& clusters) {
+  // By the feature vector, like re-identification: off with it.
+  if (p_.reid_duplicate_color_distance <= 0 || !p_.use_feature_vector) return;
+  const double gate2 = p_.reid_gate * p_.reid_gate;
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    Track& d = tracks_[static_cast<std::size_t>(i)];
+    if (d.cluster >= 0 || d.cls != ObstacleClass::kDynamic) continue;
+    // A mover hidden in part (behind an occluder, split by it) comes back as a new
+    // track beside its own, which wins its cluster by a fresher feature vector. Its
+    // size, spread and volume are those of the part in view; its colour is its own.
+    int best = -1;
+    double best_d = p_.reid_duplicate_color_distance;
+    for (int j = 0; j < static_cast<int>(tracks_.size()); ++j) {
+      const Track& y = tracks_[static_cast<std::size_t>(j)];
+      if (j == i || y.cluster < 0 || y.id == 0 || y.cls == ObstacleClass::kDynamic ||
+          y.born + 1e-9 < d.last_matched)
+        continue;
+      const ClusterObservation& c = clusters[static_cast<std::size_t>(y.cluster)];
+      if (p_.static_map_veto && c.static_prior) continue;  // the mapped obstacle, as in reidentify()
+      const double d2 = std::min((c.position - d.kf.position()).squaredNorm(),
+                                 (c.position - d.last_observed).squaredNorm());
+      if (!(d2 < gate2)) continue;
+      const double cd = color_distance(d.feature, c.feature);
+      if (cd < best_d) {
+        best_d = cd;
+        best = j;
+      }
+    }
+    if (best < 0) continue;
+    Track& y = tracks_[static_cast<std::size_t>(best)];
+    const int k = y.cluster;
+    const ClusterObservation& c = clusters[static_cast<std::size_t>(k)];
+    // d continues with y's samples (this body since it came back). Its old velocity
+    // is that of before the occlusion (a turn hidden behind it): unknown, from y's
+    // samples as after a re-identification.
+    Vec6 x0;
+    x0 << c.position, Eigen::Vector3d::Zero();
+    d.kf.init(x0, p0_);
+    d.t_filter = t;
+    d.t_maneuver = y.born;
+    d.coast_misses = 0;
+    d.static_count = 0;
+    d.history = y.history;
+    d.hist_head = y.hist_head;
+    d.hist_size = y.hist_size;
+    d.cluster = k;
+    cluster_track_[static_cast<std::size_t>(k)] = i;
+    match_id_[static_cast<std::size_t>(k)] = d.id;
+    y.cluster = -1;
+    y.id = 0;  // removed with the dropped tracks, not remembered as lost
+    ++counters_.duplicates_taken_over;
+  }
 }
 
 Obstacle Tracker::make_obstacle(const Track& tr) const {

@@ -20,6 +20,9 @@ using FeatureVector = std::array<double, kFeatureSize>;
 
 /// d_fte = ||fte(a) - fte(b)||_2 (paper 3.1).
 double feature_distance(const FeatureVector& a, const FeatureVector& b);
+/// ||M_C(a) - M_C(b)||_2: the colour-mean part of fte alone, which occlusion leaves
+/// (the visible part's size, spread and volume change with it).
+double color_distance(const FeatureVector& a, const FeatureVector& b);
 
 /// What one current cluster ob_2k contributes to the tracker.
 struct ClusterObservation {
@@ -59,6 +62,9 @@ struct ClusterObservation {
   /// set by Perception from its depth image.
   std::array<Eigen::Vector3d, 2> edge{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, 2> edge_hidden{false, false};
+  /// edge_occluded[s]: a surface nearer than the cluster by edge_occluder_margin lies
+  /// just beyond that edge (whether or not edge_occluders counts it as hidden).
+  std::array<bool, 2> edge_occluded{false, false};
   float near_depth = 0;  ///< m, the track point's camera depth (closest points' mean z)
   /// Unit viewing ray from the optical centre to the track point (E), and how far
   /// behind the track point the cluster's outline lies along the camera z (its

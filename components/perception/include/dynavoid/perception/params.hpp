@@ -89,7 +89,11 @@ struct PerceptionParams {
   bool early_velocity = true;
   /// A moving observation of a cluster that lies mostly in the static map's occupied
   /// voxels (its static prior) does not count towards dynamic_confirm: it is a mover
-  /// merging with a static obstacle or occluding part of it (extension). false: it counts.
+  /// merging with a static obstacle or occluding part of it (extension). With it, a
+  /// dynamic track does not take such a cluster bigger than its own by more than
+  /// max_count_change (it is the mover merged with the obstacle, centred between
+  /// them: the track coasts through), and re-identification and the duplicate
+  /// take-over do not continue a dynamic track on one. false: it counts.
   bool static_map_veto = true;
   /// s. A track reports the union of its clusters' boxes over this long (horizontal
   /// extents about its position, the height range in place), not only the current
@@ -122,6 +126,14 @@ struct PerceptionParams {
   /// false: the filter keeps its prediction (eq. 6, second branch).
   bool position_update_without_velocity = true;
   double reid_time = 1.0;  ///< s
+  /// A dynamic track left unmatched takes the cluster of an unconfirmed track born
+  /// since its last match, within reid_gate of it and whose colour mean (M_C of eq. 1,
+  /// 0-1) is closer than this to its own: a mover coming out from behind an occluder,
+  /// split by it, starts a new track beside its own, which then wins the cluster by
+  /// its fresher feature vector. The new track is dropped; the dynamic one keeps its
+  /// id and class, takes the new one's samples and gets its velocity from them, as
+  /// after a re-identification. 0 = off; off too when use_feature_vector is false.
+  double reid_duplicate_color_distance = 0.1;
   bool use_feature_vector = true;  ///< match on feature distance (eq. 1) inside the d_m gate
   bool use_track_point = true;     ///< velocity from the track point, else from the cluster mean
   /// Where the track point's bearing (its position across the view) comes from; its
@@ -150,6 +162,14 @@ struct PerceptionParams {
   bool edge_velocity = true;
   bool edge_occluders = false;
   double edge_occluder_margin = 0.3;  ///< m, "nearer surface": this much in front of the cluster
+  /// With edge_velocity: a displacement pair the count guard (max_count_change)
+  /// rejects still gives a velocity observation when one edge is hidden (by the
+  /// border or a nearer surface) at either end and the other free at both: the count
+  /// changed as the obstacle went behind an occluder or came out from it; across the
+  /// view it moves with the free edge. false: such pairs give none (the guard alone).
+  bool occlusion_velocity = true;
+  /// Their observation noise: the velocity block of kf.r_diag times this.
+  double occlusion_velocity_noise = 9.0;
   /// The count guard applies only while the camera moves slower than this (m/s):
   /// from a moving camera a cluster's size changes with range, view and FOV clipping,
   /// so a size change no longer tells a merge from a motion. 0 = always.

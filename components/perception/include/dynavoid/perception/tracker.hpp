@@ -23,6 +23,7 @@ struct TrackSample {
   std::array<Eigen::Vector3d, 2> edge{};  ///< silhouette edges (edge_velocity)
   std::array<bool, 2> edge_hidden{true, true};
   Eigen::Vector3d ray = Eigen::Vector3d::UnitX();  ///< viewing ray of the track point
+  std::array<bool, 2> edge_occluded{false, false};  ///< a nearer surface beyond the edge (occlusion_velocity)
 };
 
 struct Track {
@@ -35,10 +36,12 @@ struct Track {
   int dynamic_count = 0;  ///< consecutive dynamic classifications (dynamic_confirm)
   TimeS t_filter = 0;     ///< time the filter state refers to
   TimeS last_matched = 0;
+  TimeS born = 0;         ///< time the track was created
   TimeS t_maneuver = -1e300;  ///< last manoeuvre (kf.maneuver_nis), re-identification or birth (early_velocity)
   int coast_misses = 0;       ///< consecutive coasting frames seen through (coast_clear_misses)
   int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
   bool has_velocity_obs = false;             ///< a velocity observation this frame
+  bool occlusion_obs = false;                ///< ... from a count-rejected pair (occlusion_velocity)
   /// Eq. 2's a_{t-1} for the next prediction (kf.accel_input), zero when unknown.
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
@@ -79,7 +82,9 @@ struct TrackerCounters {
   std::uint64_t maneuvers = 0;          ///< velocity covariance resets (kf.maneuver_nis)
   std::uint64_t deleted_seen_through = 0;  ///< coasting tracks deleted by coast_clear_misses
   std::uint64_t reidentified = 0;       ///< clusters that continued a lost dynamic track
+  std::uint64_t duplicates_taken_over = 0;  ///< new tracks replaced by the dynamic track they split from (reid_duplicate_color_distance)
   std::uint64_t edge_observations = 0;  ///< velocity observations across the view from a free edge
+  std::uint64_t occlusion_observations = 0;  ///< of them, pairs the count guard rejected (occlusion_velocity)
 };
 
 class Tracker {
@@ -168,6 +173,9 @@ class Tracker {
   /// Re-identification of unmatched cluster k: continues a coasting dynamic track or
   /// re-creates a recently deleted one. True when it did.
   bool reidentify(TimeS t, int k, const ClusterObservation& c);
+  // reid_duplicate_color_distance: an unmatched dynamic track takes the cluster of a young
+  // unconfirmed track born since it was last matched, near it and like it.
+  void take_over_duplicates(TimeS t, const std::vector<ClusterObservation>& clusters);
 
   const PerceptionParams& p_;
   Mat6 q_ = Mat6::Zero(), r_ = Mat6::Zero(), p0_ = Mat6::Zero();
