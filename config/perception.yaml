@@ -32,7 +32,8 @@ reid_gate: 2.0            # m, around the lost track's prediction or last observ
 reid_time: 1.0            # s, how long a deleted dynamic track can be re-identified
 reid_duplicate_color_distance: 0.1  # an unmatched dynamic track takes the cluster of an unconfirmed track
                           # born since its last match, within reid_gate, this close in colour mean (a mover
-                          # split by an occluder comes back beside its own track); 0: off
+                          # split by an occluder comes back beside its own track), while the camera is slow
+                          # (count_guard_max_camera_speed / _rate); 0: off
 position_update_without_velocity: true  # a matched cluster without a velocity observation
                           # still corrects the filter's position; false: prediction (eq. 6)
 use_feature_vector: true  # match by feature distance (eq. 1) inside the d_m gate; false: nearest
@@ -55,6 +56,7 @@ edge_occluder_margin: 0.3 # m, (edge_occluders, occlusion_velocity) a nearer sur
 occlusion_velocity: true  # a pair the count guard rejects still gives a velocity when an occluder or the border hides
                           # one edge and the other is free (it went behind the occluder or came out): across from that edge
 occlusion_velocity_noise: 9.0  # their velocity observation noise: kf.r_diag's velocity part times this (s.d. x3)
+occlusion_velocity_max_camera_speed: 0.1  # m/s, occlusion pairs only while the camera is slower than this
 gate_last_observation: true   # matching gate d_m also around the last observed position
 coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
                           # before it is deleted ahead of t_kf; 0: coast for t_kf (paper)

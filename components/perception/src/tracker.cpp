@@ -234,7 +234,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // (or the border) hides one edge and the other is free: the count changed as the
       // obstacle went behind it or came out, not by a merge or split.
       const bool count_rejected = best >= 0 && !count_ok(tr.sample(best));
-      const bool by_occlusion = count_rejected && p_.occlusion_velocity;
+      const bool by_occlusion = count_rejected && p_.occlusion_velocity &&
+                                camera_speed_ <= p_.occlusion_velocity_max_camera_speed;
       int free_edge = -1;
       Eigen::Vector3d across = Eigen::Vector3d::Zero();
       if (best >= 0 && p_.edge_velocity && p_.use_track_point) {
@@ -478,6 +479,11 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
 void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation>& clusters) {
   // By the feature vector, like re-identification: off with it.
   if (p_.reid_duplicate_color_distance <= 0 || !p_.use_feature_vector) return;
+  // Only while the camera is slow, as the count guard: from a moving camera new
+  // tracks start beside coasting ones all the time (the view clips and uncovers).
+  if ((p_.count_guard_max_camera_speed > 0 && camera_speed_ > p_.count_guard_max_camera_speed) ||
+      (p_.count_guard_max_camera_rate > 0 && camera_rate_ > p_.count_guard_max_camera_rate))
+    return;
   const double gate2 = p_.reid_gate * p_.reid_gate;
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     Track& d = tracks_[static_cast<std::size_t>(i)];
@@ -509,7 +515,7 @@ void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation
     const ClusterObservation& c = clusters[static_cast<std::size_t>(k)];
     // d continues with y's samples (this body since it came back). Its old velocity
     // is that of before the occlusion (a turn hidden behind it): unknown, from y's
-    // samples as after a re-identification.
+    // samples as after a re-identification (hover MOTA 0.905 against 0.899 with it).
     Vec6 x0;
     x0 << c.position, Eigen::Vector3d::Zero();
     d.kf.init(x0, p0_);

@@ -132,7 +132,9 @@ struct PerceptionParams {
   /// split by it, starts a new track beside its own, which then wins the cluster by
   /// its fresher feature vector. The new track is dropped; the dynamic one keeps its
   /// id and class, takes the new one's samples and gets its velocity from them, as
-  /// after a re-identification. 0 = off; off too when use_feature_vector is false.
+  /// after a re-identification. Only while the camera is slow (the count guard's
+  /// count_guard_max_camera_speed / _rate). 0 = off; off too when use_feature_vector
+  /// is false.
   double reid_duplicate_color_distance = 0.1;
   bool use_feature_vector = true;  ///< match on feature distance (eq. 1) inside the d_m gate
   bool use_track_point = true;     ///< velocity from the track point, else from the cluster mean
@@ -170,6 +172,9 @@ struct PerceptionParams {
   bool occlusion_velocity = true;
   /// Their observation noise: the velocity block of kf.r_diag times this.
   double occlusion_velocity_noise = 9.0;
+  /// m/s, occlusion pairs only while the camera is slower than this (the count guard
+  /// itself holds below count_guard_max_camera_speed).
+  double occlusion_velocity_max_camera_speed = 0.1;
   /// The count guard applies only while the camera moves slower than this (m/s):
   /// from a moving camera a cluster's size changes with range, view and FOV clipping,
   /// so a size change no longer tells a merge from a motion. 0 = always.
