@@ -75,9 +75,11 @@ grep -q "type from discovery" "$tmp/state.err" || { cat "$tmp/state.err"; fail "
 [ "$(grep -c '^--- dynavoid/vehicle_state #' "$tmp/state.txt")" -eq 3 ] || fail "echo vehicle_state: not 3 samples"
 grep -q '^  frame_id: "E"$' "$tmp/state.txt" || fail "echo vehicle_state: header.frame_id \"E\" missing"
 grep -Eq '^armed: (true|false)$' "$tmp/state.txt" || fail "echo vehicle_state: armed missing"
-# position inside the smoke flight volume, orientation a unit quaternion
+# position inside the smoke world (hovering at its waypoint the vehicle may be
+# escaping the crosser: once, under load, at 2.6 m/s and climbing), orientation a
+# unit quaternion
 awk -F'[][,]' '
-  /^position: / { n++; if (!($2 > -1 && $2 < 8 && $3 > -2.5 && $3 < 2.5 && $4 > 0.2 && $4 < 2.5)) bad++ }
+  /^position: / { n++; if (!($2 > -3 && $2 < 10 && $3 > -4 && $3 < 4 && $4 > 0.1 && $4 < 4)) bad++ }
   /^orientation: / { q = $2*$2 + $3*$3 + $4*$4 + $5*$5; if (q < 0.999999 || q > 1.000001) bad++ }
   END { exit !(n == 3 && bad == 0) }' "$tmp/state.txt" ||
   fail "echo vehicle_state: position outside the flight volume or orientation not unit"

@@ -192,6 +192,24 @@ TEST(RuntimeClock, SimClockFollowsASlowSimAndTimesItsDeadlines) {
   EXPECT_GE(c.until(milliseconds(400 + 11)), std::chrono::minutes(1));
 }
 
+TEST(RuntimeClock, SimClockDoesNotRunAheadAfterACatchUpBurst) {
+  using std::chrono::milliseconds;
+  using std::chrono::microseconds;
+  Clock c(true);
+  const auto a = std::chrono::steady_clock::now();
+  for (int i = 0; i <= 15; ++i) c.set_sim_time(milliseconds(10 * i), a + milliseconds(10 * i));
+  // The sim stalls 50 ms, then publishes the five samples it owes within 1 ms.
+  auto at = a + milliseconds(200);  // sample 16 was due at 160 ms
+  for (int i = 16; i <= 20; ++i, at += microseconds(200)) c.set_sim_time(milliseconds(10 * i), at);
+  at -= microseconds(200);  // the last sample's arrival
+  // The rate is measured over the last 16 samples: still about 1, so 5 ms after the
+  // burst the time is about 5 ms past its last sample, not held at the next one.
+  EXPECT_GT(c.rate(), 0.8);
+  EXPECT_LT(c.rate(), 1.3);
+  const double ahead = std::chrono::duration<double, std::milli>(c.now_at(at + milliseconds(5)) - milliseconds(200)).count();
+  EXPECT_NEAR(ahead, 5.0, 1.5);
+}
+
 namespace {
 struct FakeTime {
   int32_t s = 0;

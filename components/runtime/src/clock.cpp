@@ -6,9 +6,6 @@ namespace dynavoid::runtime {
 
 namespace {
 using Steady = std::chrono::steady_clock;
-// The measured rate is smoothed over about five samples and bounded: a burst of
-// samples (a sim catching up) or a gap (a stalled one) moves it only so far.
-constexpr double kRateGain = 0.2;
 constexpr double kRateMin = 0.02;
 constexpr double kRateMax = 50.0;
 }  // namespace
@@ -58,14 +55,17 @@ bool Clock::set_sim_time(Nanos t) { return set_sim_time(t, Steady::now()); }
 bool Clock::set_sim_time(Nanos t, Steady::time_point arrived) {
   std::lock_guard<std::mutex> lock(m_);
   if (sim_valid_.load() && t.count() < sim_ns_) return false;
-  if (sim_valid_.load()) {
-    const std::int64_t dsim = t.count() - sim_ns_;
-    const double dwall = static_cast<double>(Nanos(arrived - arrived_).count());
-    if (dsim > 0) {
-      interval_ns_ = dsim;
-      if (dwall > 0)
-        rate_ = std::clamp(rate_ + kRateGain * (static_cast<double>(dsim) / dwall - rate_),
-                           kRateMin, kRateMax);
+  if (sim_valid_.load() && t.count() > sim_ns_) interval_ns_ = t.count() - sim_ns_;
+  if (!sim_valid_.load() || t.count() > sim_ns_) {
+    ring_sim_[ring_head_] = t.count();
+    ring_at_[ring_head_] = arrived;
+    ring_head_ = (ring_head_ + 1) % kRateSamples;
+    ring_n_ = std::min(ring_n_ + 1, kRateSamples);
+    if (ring_n_ >= 2) {
+      const int oldest = (ring_head_ - ring_n_ + kRateSamples) % kRateSamples;
+      const double dwall = static_cast<double>(Nanos(arrived - ring_at_[oldest]).count());
+      const double dsim = static_cast<double>(t.count() - ring_sim_[oldest]);
+      if (dwall > 0) rate_ = std::clamp(dsim / dwall, kRateMin, kRateMax);
     }
   }
   sim_ns_ = t.count();

@@ -21,7 +21,8 @@ class Clock {
   /// Current time. With sim time: the latest `clock` sample (0 before the first),
   /// advanced between samples at the rate the samples arrive (sim seconds per
   /// steady second, measured), but never past the next sample's expected time
-  /// (latest + the last sample interval). So a slow or stalled sim holds the time,
+  /// (latest + the last sample interval). The rate is measured over the last 16
+  /// samples (about 0.16 s at 10 ms). So a slow or stalled sim holds the time,
   /// and a 10 ms clock topic still gives stamps and timers sub-millisecond
   /// resolution. Never goes back.
   Nanos now() const;
@@ -49,7 +50,13 @@ class Clock {
   std::int64_t sim_ns_ = 0;          ///< latest sample
   std::int64_t interval_ns_ = 0;     ///< sim time between the two latest samples
   std::chrono::steady_clock::time_point arrived_{};
-  double rate_ = 1.0;                ///< sim ns per steady ns, smoothed
+  double rate_ = 1.0;                ///< sim ns per steady ns over the kept samples
+  /// The latest samples (sim ns, arrival): the rate is measured across all of them,
+  /// so a burst of samples after a stall (a sim catching up) moves it little.
+  static constexpr int kRateSamples = 16;
+  std::int64_t ring_sim_[kRateSamples] = {};
+  std::chrono::steady_clock::time_point ring_at_[kRateSamples] = {};
+  int ring_n_ = 0, ring_head_ = 0;
   mutable std::int64_t returned_ns_ = 0;  ///< latest value now() gave (monotonic)
 };
 
