@@ -17,8 +17,10 @@ inline double ms_since(Clock::time_point& t0) {
 // edge_hidden of a cluster (edge_velocity): a side is hidden when its image edge is
 // within one depth cell of the image border, or when a return nearer than the
 // cluster's front by `margin` lies in the depth cells just beyond it, along its height.
+// occluders: a nearer surface hides an edge (edge_occluders); scan: look for one at
+// all (edge_occluders or occlusion_velocity, which reads edge_occluded).
 void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthImage& depth,
-                       int cell_px, float margin, bool occluders) {
+                       int cell_px, float margin, bool occluders, bool scan) {
   c.edge_hidden = {false, false};
   c.edge_occluded = {false, false};
   if (!(c.u_hi >= c.u_lo) || !c.has_track_point) return;
@@ -35,6 +37,7 @@ void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthIm
       c.edge_hidden[e] = true;
       continue;
     }
+    if (!scan) continue;
     const float dir = e == 0 ? -1.0f : 1.0f;
     bool hidden = false;
     for (float v = v0; v <= v1 + cell && !hidden; v += cell) {
@@ -150,7 +153,8 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
     features_.compute(points_, cam_, overlap_, idx, n, camera_pose.translation(), clusters_[c]);
     if (p_.edge_velocity)
       mark_hidden_edges(clusters_[c], intr, depth_, p_.static_map.depth_cell_px,
-                        static_cast<float>(p_.edge_occluder_margin), p_.edge_occluders);
+                        static_cast<float>(p_.edge_occluder_margin), p_.edge_occluders,
+                        p_.edge_occluders || p_.occlusion_velocity);
     if (map_on && map_.size() > 0) {
       // Static-map prior: sample up to 64 points; touching refreshes the voxels.
       const std::size_t stride = std::max<std::size_t>(1, n / 64);
