@@ -45,6 +45,11 @@ track_point_depth_fraction: 1.0  # track point depth = mean camera z of the clos
                           # max(n_c, this share) of the middle part's points; 0: n_c closest (paper)
 max_count_change: 0.15    # pairs whose cluster sizes differ by more than this share give no
                           # velocity observation (merge/split/occlusion); 0: off
+merge_split: true         # a cluster holding two tracks' predictions (tracks apart in the previous frame,
+                          # one dynamic) and bigger than either's by max_count_change is divided
+                          # among them by nearest centre (horizontal k-means) (extension)
+merge_split_min_separation: 0.4  # m, parts' centres at least this far apart, else not divided
+merge_split_iterations: 3 # k-means rounds from the predicted positions
 count_guard_max_camera_rate: 0.3   # rad/s, ... and turns slower than this (a turning camera clips clusters at the FOV edges); 0: no rate condition
 count_guard_max_camera_speed: 0.5  # m/s, the count guard only while the camera is slower (a moving camera changes cluster sizes by range and FOV clipping); 0: always. crossing-20 pipeline collisions: guard always 15, 13, 12; gated 13, 7; guard off 7, 6 (but hover MOTA 0.69)
 track_point_view_correction: true  # velocity of the point behind the track point on its ray where the cluster's

@@ -99,6 +99,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.use_fov_overlap = true;
   p.early_velocity = false;
   p.static_map_veto = false;
+  p.merge_split = false;
   return p;
 }
 

@@ -2,8 +2,8 @@
 // against hand-built clusters and with the switch off as the reference:
 // track point bearing, observed-position completion, count guard, second gate,
 // manoeuvre reset, dynamic release, seen-through coasting deletion, eq. 2's
-// acceleration input, the extent hold, the duplicate take-over, occlusion velocity
-// and the merge veto.
+// acceleration input, the extent hold, the duplicate take-over, occlusion velocity,
+// the merge veto and the merge split.
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -906,4 +906,57 @@ TEST(PerceptionEstimator, ADynamicTrackCoastsThroughAMergeWithAMappedObstacle) {
   const auto [with, took_with] = run_merge(true);
   EXPECT_FALSE(took_with);
   EXPECT_LT(with, 0.05);
+}
+
+namespace {
+// A 0.5 x 0.5 face walking +y at 1 m/s 4 m ahead stops at y = -0.4 (t = 0.8 s) beside a
+// static face of another colour 0.1 m deeper at y = 0.3: from y = -0.48 on (t = 0.72 s)
+// they are one DBSCAN cluster. Returns the worst velocity error of the walker's track
+// from 0.4 s after the stop, and whether its track lived on.
+std::pair<double, bool> run_merge_split(bool split) {
+  PerceptionParams p = paper();
+  p.max_count_change = 0.15;
+  p.s_c = 1000;
+  p.merge_split = split;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  std::uint32_t id = 0;
+  double worst = 0;
+  bool alive = true;
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * kFrame, y = -1.2 + std::min(t, 0.8);
+    std::vector<PointRGB> pts;
+    add_front_face(pts, 4.0, y, 1.0, 0.25, 0.25, 0.05, 200, 60, 60);
+    add_front_face(pts, 4.1, 0.3, 1.0, 0.25, 0.25, 0.05, 60, 60, 200);
+    const ObstacleSet& out = per.process(cloud_at(t, pts), cam, intrinsics());
+    EXPECT_EQ(per.clusters().size(), t < 0.72 - 1e-9 || split ? 2u : 1u) << k;
+    if (k == 20)
+      for (const auto& o : out.obstacles)
+        if (o.cls == ObstacleClass::kDynamic) id = o.id;
+    if (k <= 20) continue;
+    bool found = false;
+    for (const auto& o : out.obstacles) {
+      if (o.id != id) continue;
+      found = true;
+      if (t >= 1.2) worst = std::max(worst, o.velocity.norm());
+    }
+    alive = alive && found;
+  }
+  EXPECT_NE(id, 0u) << "the walker was dynamic before the merge";
+  if (split) EXPECT_GT(per.counters().merges_split, 10u);
+  return {worst, alive};
+}
+}  // namespace
+
+TEST(PerceptionEstimator, MergeSplitKeepsTwoTouchingObstaclesApart) {
+  // WITHOUT the split the merged cluster gives the walker no displacement (the count
+  // guard) and its track coasts on at 1 m/s after it stopped
+  const auto [without, alive_without] = run_merge_split(false);
+  EXPECT_GT(without, 0.5);
+  // WITH it the walker keeps its own part, and its track sees it stop
+  const auto [with, alive_with] = run_merge_split(true);
+  EXPECT_TRUE(alive_with);
+  EXPECT_LT(with, 0.2);
+  std::printf("walker velocity error after the stop: without %.3f (track %s), with %.3f m/s\n", without,
+              alive_without ? "kept" : "lost", with);
 }

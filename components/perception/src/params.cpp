@@ -58,6 +58,8 @@ Validation PerceptionParams::validate() const {
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
+      require_non_negative("merge_split_min_separation", merge_split_min_separation),
+      require_range("merge_split_iterations", merge_split_iterations, 0, 100),
       require_non_negative("edge_occluder_margin", edge_occluder_margin),
       require_non_negative("count_guard_max_camera_speed", count_guard_max_camera_speed),
       require_non_negative("count_guard_max_camera_rate", count_guard_max_camera_rate),
@@ -130,6 +132,9 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   }
   r.get("track_point_depth_fraction", p.track_point_depth_fraction);
   r.get("max_count_change", p.max_count_change);
+  r.get("merge_split", p.merge_split);
+  r.get("merge_split_min_separation", p.merge_split_min_separation);
+  r.get("merge_split_iterations", p.merge_split_iterations);
   r.get("edge_velocity", p.edge_velocity);
   r.get("track_point_view_correction", p.track_point_view_correction);
   r.get("edge_occluders", p.edge_occluders);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace dynavoid::perception {
@@ -76,6 +77,94 @@ const CameraView& Perception::previous_view(TimeS t, const CameraView& current) 
   return best < 0 ? current : views_[(views_head_ + best) % kViews].view;
 }
 
+int Perception::split_merged_clusters(TimeS t, int nc) {
+  if (!p_.merge_split || nc == 0) return nc;
+  // The tracks matched in the previous frame (their cluster index is still set until
+  // predict()), at their last cluster's mean moved on at their velocity.
+  seeds_.clear();
+  for (const Track& tr : tracker_.tracks()) {
+    if (tr.cluster < 0 || tr.hist_size == 0) continue;
+    const TrackSample& s = tr.sample(tr.hist_size - 1);
+    const bool dynamic = tr.cls == ObstacleClass::kDynamic;
+    Eigen::Vector3d p = s.mean;
+    if (dynamic && t > s.t) p += tr.kf.velocity() * (t - s.t);
+    seeds_.push_back({p.head<2>().cast<float>(), s.point_count, dynamic});
+  }
+  if (seeds_.size() < 2) return nc;
+  const float inf = std::numeric_limits<float>::infinity();
+  box_lo_.assign(static_cast<std::size_t>(nc), Eigen::Vector2f::Constant(inf));
+  box_hi_.assign(static_cast<std::size_t>(nc), Eigen::Vector2f::Constant(-inf));
+  box_count_.assign(static_cast<std::size_t>(nc), 0);
+  for (std::size_t i = 0; i < labels_.size(); ++i) {
+    const int l = labels_[i];
+    if (l < 0) continue;
+    const Eigen::Vector2f xy(points_[i].x, points_[i].y);
+    box_lo_[l] = box_lo_[l].cwiseMin(xy);
+    box_hi_[l] = box_hi_[l].cwiseMax(xy);
+    ++box_count_[l];
+  }
+  const float margin = 0.5f * static_cast<float>(p_.dbscan.eps);
+  const double min_sep2 = p_.merge_split_min_separation * p_.merge_split_min_separation;
+  const int nc0 = nc;
+  for (int c = 0; c < nc0; ++c) {
+    members_.clear();
+    bool any_dynamic = false;
+    std::uint32_t largest = 0;
+    for (const SplitSeed& s : seeds_) {
+      if ((s.xy.array() < box_lo_[c].array() - margin).any() ||
+          (s.xy.array() > box_hi_[c].array() + margin).any())
+        continue;
+      members_.push_back(s);
+      any_dynamic = any_dynamic || s.dynamic;
+      largest = std::max(largest, s.count);
+    }
+    if (members_.size() < 2 || !any_dynamic) continue;
+    if (box_count_[c] <= (1.0 + p_.max_count_change) * largest) continue;
+    // The cluster's points, then k-means in the horizontal plane from the predictions.
+    split_idx_.clear();
+    for (std::size_t i = 0; i < labels_.size(); ++i)
+      if (labels_[i] == c) split_idx_.push_back(static_cast<std::uint32_t>(i));
+    const std::size_t k = members_.size();
+    const auto nearest = [&](std::uint32_t i) {
+      const Eigen::Vector2f xy(points_[i].x, points_[i].y);
+      std::size_t best = 0;
+      float bd = inf;
+      for (std::size_t j = 0; j < k; ++j) {
+        const float d = (members_[j].xy - xy).squaredNorm();
+        if (d < bd) bd = d, best = j;
+      }
+      return best;
+    };
+    bool ok = true;
+    for (int round = 0; round <= p_.merge_split_iterations && ok; ++round) {
+      centre_sum_.assign(k, Eigen::Vector2d::Zero());
+      centre_n_.assign(k, 0);
+      for (std::uint32_t i : split_idx_) {
+        const std::size_t j = nearest(i);
+        centre_sum_[j] += Eigen::Vector2d(points_[i].x, points_[i].y);
+        ++centre_n_[j];
+      }
+      for (std::size_t j = 0; j < k && ok; ++j) {
+        if (centre_n_[j] < static_cast<std::uint32_t>(p_.dbscan.min_pts)) ok = false;
+        else if (round < p_.merge_split_iterations)
+          members_[j].xy = (centre_sum_[j] / static_cast<double>(centre_n_[j])).cast<float>();
+      }
+    }
+    // The last round counted the parts of the final centres.
+    for (std::size_t a = 0; a < k && ok; ++a)
+      for (std::size_t b = a + 1; b < k && ok; ++b)
+        if ((members_[a].xy - members_[b].xy).cast<double>().squaredNorm() < min_sep2) ok = false;
+    if (!ok) continue;
+    for (std::uint32_t i : split_idx_) {
+      const std::size_t j = nearest(i);
+      if (j > 0) labels_[i] = nc + static_cast<int>(j) - 1;
+    }
+    nc += static_cast<int>(k) - 1;
+    ++counters_.merges_split;
+  }
+  return nc;
+}
+
 const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& camera_pose,
                                        const Intrinsics& intr, double max_range) {
   auto t_start = Clock::now();
@@ -130,11 +219,13 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   timings_.fov_ms = ms_since(t0);
 
   // --- DBSCAN.
-  const int nc = dbscan_.run(points_, static_cast<float>(p_.dbscan.eps), p_.dbscan.min_pts);
+  int nc = dbscan_.run(points_, static_cast<float>(p_.dbscan.eps), p_.dbscan.min_pts);
+  labels_.assign(dbscan_.labels().begin(), dbscan_.labels().end());
+  nc = split_merged_clusters(t, nc);
   timings_.dbscan_ms = ms_since(t0);
 
   // --- Cluster features (counting sort of the point indices by label).
-  const auto& labels = dbscan_.labels();
+  const auto& labels = labels_;
   cluster_start_.assign(static_cast<std::size_t>(nc) + 1, 0);
   for (int l : labels)
     if (l >= 0) ++cluster_start_[l + 1];

@@ -147,6 +147,18 @@ struct PerceptionParams {
   /// middle part's candidates); 0 = the n_c closest only (the paper). A share of the
   /// front surface is a steadier depth than the n_c closest voxels (a swinging limb).
   double track_point_depth_fraction = 1.0;
+  /// Merge split (extension): a cluster that holds the predicted positions of two or
+  /// more tracks matched to separate clusters in the previous frame (at least one of
+  /// them dynamic), and is bigger than the largest of their clusters by
+  /// max_count_change, is two obstacles that touched (within DBSCAN's eps). Its
+  /// points are divided among those tracks by nearest centre in the horizontal plane
+  /// (k-means from the predictions, merge_split_iterations rounds); the division is
+  /// kept when every part has at least dbscan.min_pts points and the parts' centres
+  /// lie at least merge_split_min_separation apart. false: the merged cluster goes
+  /// to one track and the other coasts (the paper).
+  bool merge_split = true;
+  double merge_split_min_separation = 0.4;  ///< m
+  int merge_split_iterations = 3;
   /// Displacement pairs whose cluster sizes differ by more than this fraction of
   /// the larger are no velocity observation (merge, split, occlusion); 0 = off.
   double max_count_change = 0.15;

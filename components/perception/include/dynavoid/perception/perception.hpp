@@ -45,6 +45,7 @@ struct PerceptionCounters {
   std::uint64_t points_in_overlap = 0;
   std::uint64_t clusters = 0;
   std::uint64_t noise_points = 0;       ///< DBSCAN noise
+  std::uint64_t merges_split = 0;       ///< clusters divided among the tracks they merged (merge_split)
 };
 
 class Perception {
@@ -84,6 +85,9 @@ class Perception {
     CameraView view;
   };
   const CameraView& previous_view(TimeS t, const CameraView& current) const;
+  /// merge_split: divides the clusters of labels_ (nc of them) that merged tracks
+  /// matched apart in the previous frame; returns the new cluster count.
+  int split_merged_clusters(TimeS t, int nc);
 
   PerceptionParams p_;
   Dbscan dbscan_;
@@ -96,6 +100,17 @@ class Perception {
   std::vector<Eigen::Vector3f> cam_;
   std::vector<std::uint8_t> overlap_;
   std::vector<std::uint32_t> cluster_start_, cluster_idx_, cursor_;
+  std::vector<int> labels_;  ///< DBSCAN's labels, with merge_split's divisions
+  struct SplitSeed {
+    Eigen::Vector2f xy;  ///< predicted horizontal position of a track's cluster mean
+    std::uint32_t count; ///< its last cluster's size
+    bool dynamic;
+  };
+  std::vector<SplitSeed> seeds_, members_;
+  std::vector<Eigen::Vector2f> box_lo_, box_hi_;
+  std::vector<std::uint32_t> box_count_;
+  std::vector<Eigen::Vector2d> centre_sum_;
+  std::vector<std::uint32_t> centre_n_, split_idx_;
   std::vector<ClusterObservation> clusters_;
   static constexpr int kViews = 64;
   std::array<StampedView, kViews> views_{};
