@@ -63,6 +63,7 @@ occlusion_velocity: true  # a pair the count guard rejects still gives a velocit
 occlusion_velocity_noise: 9.0  # their velocity observation noise: kf.r_diag's velocity part times this (s.d. x3)
 occlusion_velocity_max_camera_speed: 0.1  # m/s, occlusion pairs only while the camera is slower than this
 gate_last_observation: true   # matching gate d_m also around the last observed position
+match_position_weight: 0.4    # matching cost = eq. 1's feature distance + this x (distance / d_m) (extension); 0: the paper
 coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
                           # before it is deleted ahead of t_kf; 0: coast for t_kf (paper)
 coast_clear_depth_margin: 0.5  # m, "nothing there": no return nearer than its depth + this

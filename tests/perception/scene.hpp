@@ -100,6 +100,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.early_velocity = false;
   p.static_map_veto = false;
   p.merge_split = false;
+  p.match_position_weight = 0;
   return p;
 }
 

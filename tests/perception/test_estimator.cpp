@@ -960,3 +960,29 @@ TEST(PerceptionEstimator, MergeSplitKeepsTwoTouchingObstaclesApart) {
   std::printf("walker velocity error after the stop: without %.3f (track %s), with %.3f m/s\n", without,
               alive_without ? "kept" : "lost", with);
 }
+
+TEST(PerceptionEstimator, MatchPositionWeightPrefersTheTrackOnItsPrediction) {
+  // GIVEN two static tracks 0.7 m apart (both within d_m of the next cluster), and a
+  // cluster 0.05 m from the first whose feature vector is 0.02 nearer the second's
+  // (a partial view of the first obstacle)
+  const FeatureVector fa{0.10, 0.02, 0.02, 0.01, 0.01, 0.50, 0.50, 0.50, 0.01, 0.01, 0.01};
+  const FeatureVector fb{0.14, 0.02, 0.02, 0.01, 0.01, 0.50, 0.50, 0.50, 0.01, 0.01, 0.01};
+  const FeatureVector fc{0.13, 0.02, 0.02, 0.01, 0.01, 0.50, 0.50, 0.50, 0.01, 0.01, 0.01};
+  ASSERT_LT(feature_distance(fc, fb) + 0.02 - 1e-9, feature_distance(fc, fa));
+  std::uint32_t owner[2] = {0, 0}, id_a[2] = {0, 0};
+  for (int on = 0; on < 2; ++on) {
+    PerceptionParams p;
+    p.match_position_weight = on ? 0.4 : 0.0;
+    Tracker tracker(p);
+    tracker.step(0.0, {cluster_at(0.0, fa, 100), cluster_at(0.7, fb, 140)});
+    for (const auto& tr : tracker.tracks())
+      if (std::abs(tr.position.y()) < 0.01) id_a[on] = tr.id;
+    ASSERT_NE(id_a[on], 0u);
+    tracker.step(kFrame, {cluster_at(0.05, fc, 130)});
+    owner[on] = tracker.matches()[0];
+  }
+  // THEN by the feature distance alone (the paper) the far track takes it; with the
+  // position term (0.4 x 0.05 / 0.9 against 0.4 x 0.65 / 0.9) the near one does
+  EXPECT_NE(owner[0], id_a[0]);
+  EXPECT_EQ(owner[1], id_a[1]);
+}

@@ -58,6 +58,7 @@ Validation PerceptionParams::validate() const {
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
+      require_non_negative("match_position_weight", match_position_weight),
       require_non_negative("merge_split_min_separation", merge_split_min_separation),
       require_range("merge_split_iterations", merge_split_iterations, 0, 100),
       require_non_negative("edge_occluder_margin", edge_occluder_margin),
@@ -145,6 +146,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("count_guard_max_camera_speed", p.count_guard_max_camera_speed);
   r.get("count_guard_max_camera_rate", p.count_guard_max_camera_rate);
   r.get("gate_last_observation", p.gate_last_observation);
+  r.get("match_position_weight", p.match_position_weight);
   r.get("coast_clear_misses", p.coast_clear_misses);
   r.get("coast_clear_depth_margin", p.coast_clear_depth_margin);
   r.get("position_vertical_from_aabb", p.position_vertical_from_aabb);

@@ -66,9 +66,11 @@ void Tracker::associate(const std::vector<ClusterObservation>& clusters) {
           tracks_[i].cls == ObstacleClass::kDynamic && p_.max_count_change > 0 &&
           clusters[k].point_count > (1.0 + p_.max_count_change) * tracks_[i].point_count)
         continue;
-      const double cost = p_.use_feature_vector
-                              ? feature_distance(tracks_[i].feature, clusters[k].feature)
-                              : std::sqrt(d2);
+      const double cost =
+          p_.use_feature_vector
+              ? feature_distance(tracks_[i].feature, clusters[k].feature) +
+                    p_.match_position_weight * std::sqrt(d2) / p_.d_m
+              : std::sqrt(d2);
       pairs_.push_back({cost, i, k});
     }
   }

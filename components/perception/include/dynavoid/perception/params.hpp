@@ -197,6 +197,10 @@ struct PerceptionParams {
   /// Matching gate d_m also around the track's last observed position, not only its
   /// Kalman prediction (keeps a track through a sudden reversal).
   bool gate_last_observation = true;
+  /// Matching cost (extension): the feature distance of eq. 1 plus this times the
+  /// gated distance over d_m (a track on its prediction beats one at the gate's edge
+  /// whose feature vector is as close); 0: the feature distance alone (the paper).
+  double match_position_weight = 0.4;
   /// Consecutive frames a coasting track's predicted position is seen through (in
   /// view, nothing within coast_clear_depth_margin in front of or behind it) before
   /// it is deleted, before t_kf; 0 = coast for t_kf (the paper).
