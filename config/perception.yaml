@@ -10,6 +10,8 @@ d_m: 0.9                  # m, matching gate around the Kalman-predicted positio
 t_kf: 0.7                 # s, a track unmatched for longer is deleted (Table 2)
 n_c: 12                   # closest points averaged into the track point (Table 2)
 alpha: 0.5                # shrink factor of the cluster's image AABB: the middle part (Table 2)
+track_point_window_quantile: 0.05  # middle part from the 5-95 % quantiles of the image coordinates
+                          # (widened to a uniform spread's AABB), not the AABB (a swinging hand) (extension); 0: AABB (paper)
 d_t: 0.2                  # s, interval of the track-point displacement (velocity) (Table 2)
 v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
 s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)

@@ -986,3 +986,38 @@ TEST(PerceptionEstimator, MatchPositionWeightPrefersTheTrackOnItsPrediction) {
   EXPECT_NE(owner[0], id_a[0]);
   EXPECT_EQ(owner[1], id_a[1]);
 }
+
+TEST(PerceptionEstimator, TrackPointWindowFromQuantilesIgnoresALimbAtTheEdge) {
+  double spread[2] = {0, 0};
+  const double quantiles[2] = {0.0, 0.05};
+  for (int m = 0; m < 2; ++m) {
+    // GIVEN a static rounded 0.6 x 0.6 face 5 m ahead (a torso: 9 cm deeper at its
+    // sides) with a thin arm (a row of points) held out 0.45 m to its side for 6
+    // frames and down for 6: the arm moves the image AABB's edge, not the body
+    PerceptionParams p = paper();
+    p.track_point_bearing = TrackPointBearing::kCluster;
+    p.track_point_depth_fraction = 1.0;
+    p.track_point_window_quantile = quantiles[m];
+    p.s_c = 1000;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 48; ++k) {
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 5.0, 0.0, 1.0, 0.3, 0.3, 0.05, 150, 120, 90, 1.0);
+      if ((k / 6) % 2 == 0)
+        for (int i = 1; i <= 9; ++i) pts.push_back({5.1f, static_cast<float>(0.3 + 0.05 * i), 1.0f, 150, 120, 90});
+      per.process(cloud_at(k * kFrame, pts), cam, intrinsics());
+      ASSERT_EQ(per.clusters().size(), 1u) << k;
+      const double x = per.clusters()[0].track_point.x();
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    spread[m] = hi - lo;
+  }
+  std::printf("track point depth spread: AABB window %.4f m, quantile window %.4f m\n", spread[0], spread[1]);
+  // THEN the AABB's window slides with the arm onto the deeper side of the body and
+  // the depth jumps; the quantiles' window stays on the body's front
+  EXPECT_GT(spread[0], 0.01);
+  EXPECT_LT(spread[1], 0.25 * spread[0]);
+}

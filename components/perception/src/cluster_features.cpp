@@ -109,8 +109,36 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
   candidates_.clear();
   if (uhi >= ulo) {
     const float a = static_cast<float>(p_.alpha);
-    const float uc = 0.5f * (ulo + uhi), vc = 0.5f * (vlo + vhi);
-    const float hu = 0.5f * a * (uhi - ulo), hv = 0.5f * a * (vhi - vlo);
+    float uc = 0.5f * (ulo + uhi), vc = 0.5f * (vlo + vhi);
+    float hu = 0.5f * a * (uhi - ulo), hv = 0.5f * a * (vhi - vlo);
+    const double q = p_.track_point_window_quantile;
+    if (q > 0) {
+      // The image extent from the q and 1 - q quantiles, widened by 1 / (1 - 2q) (a
+      // uniform spread gives the AABB's): the AABB's edges are a swinging hand or
+      // foot, and a window that jumps with them changes the depth points.
+      us_.clear();
+      vs_.clear();
+      for (std::size_t k = 0; k < count; ++k) {
+        const Eigen::Vector3f& c = cam[idx[k]];
+        if (!(c.z() > 0)) continue;
+        us_.push_back(c.x() / c.z());
+        vs_.push_back(c.y() / c.z());
+      }
+      if (us_.size() >= 5) {
+        const auto quantile = [](std::vector<float>& x, double f) {
+          const auto i = static_cast<std::size_t>(f * static_cast<double>(x.size() - 1));
+          std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(i), x.end());
+          return x[i];
+        };
+        const float u1 = quantile(us_, q), u2 = quantile(us_, 1 - q);
+        const float v1 = quantile(vs_, q), v2 = quantile(vs_, 1 - q);
+        const float widen = static_cast<float>(1.0 / (1.0 - 2.0 * q));
+        uc = 0.5f * (u1 + u2);
+        vc = 0.5f * (v1 + v2);
+        hu = 0.5f * a * (u2 - u1) * widen;
+        hv = 0.5f * a * (v2 - v1) * widen;
+      }
+    }
     for (std::size_t k = 0; k < count; ++k) {
       const std::uint32_t i = idx[k];
       if (use_overlap && !overlap[i]) continue;

@@ -57,6 +57,7 @@ Validation PerceptionParams::validate() const {
       require_non_negative("occlusion_velocity_max_camera_speed", occlusion_velocity_max_camera_speed),
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
+      require_range("track_point_window_quantile", track_point_window_quantile, 0.0, 0.45),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
       require_non_negative("match_position_weight", match_position_weight),
       require_non_negative("merge_split_min_separation", merge_split_min_separation),
@@ -105,6 +106,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("t_kf", p.t_kf);
   r.get("n_c", p.n_c);
   r.get("alpha", p.alpha);
+  r.get("track_point_window_quantile", p.track_point_window_quantile);
   r.get("d_t", p.d_t);
   r.get("v_dy", p.v_dy);
   r.get("s_c", p.s_c);

@@ -90,6 +90,7 @@ class ClusterFeatureExtractor {
  private:
   const PerceptionParams& p_;
   std::vector<std::pair<float, std::uint32_t>> candidates_;
+  std::vector<float> us_, vs_;  ///< image coordinates (track_point_window_quantile)
 };
 
 }  // namespace dynavoid::perception

@@ -77,6 +77,11 @@ struct PerceptionParams {
   double t_kf = 0.7;            ///< s, a track unmatched for longer is deleted (Table 2)
   int n_c = 12;                 ///< closest points averaged into the track point (Table 2)
   double alpha = 0.5;           ///< shrink factor of the cluster's image AABB, middle part (Table 2)
+  /// The middle part's window (extension): the cluster's image extent from the q and
+  /// 1 - q quantiles of its points' image coordinates, widened by 1 / (1 - 2q), then
+  /// shrunk by alpha; 0: the image AABB (the paper). A walker's AABB ends at a swinging
+  /// hand or foot, and the window jumping with it changes the points of the depth.
+  double track_point_window_quantile = 0.05;
   double d_t = 0.2;             ///< s, displacement interval of the velocity observation (Table 2)
   double v_dy = 0.3;            ///< m/s, speed above which an obstacle is dynamic (Table 2)
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
