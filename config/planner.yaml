@@ -35,6 +35,7 @@ blind_speed: 0.15           # m/s, |v'_des| cap while blind (turning after a way
 yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (extension); 0: camera along v_des. crossing-20 oracle (planner_sim_loop, seeds 221-340): 0.54 collisions a world against 1.39 without
 yaw_scan_period_s: 1.2      # s, one sweep left, right and back (the bridge limits the yaw rate to 1 rad/s)
 unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static
+dynamic_margin_m: 0.15       # m, boxes of dynamic obstacles with a covariance (perceived, not the oracle's) widened horizontally by this on top of r_safe (extension); 0: off. crossing-20 pipeline loop (planner_sim_loop --pipeline), seeds 181-220: 1.77 -> 1.27 collisions a world (-0.50 +- 0.31)
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve

@@ -943,7 +943,9 @@ std::pair<double, bool> run_merge_split(bool split) {
     alive = alive && found;
   }
   EXPECT_NE(id, 0u) << "the walker was dynamic before the merge";
-  if (split) EXPECT_GT(per.counters().merges_split, 10u);
+  if (split) {
+    EXPECT_GT(per.counters().merges_split, 10u);
+  }
   return {worst, alive};
 }
 }  // namespace

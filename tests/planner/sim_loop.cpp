@@ -20,11 +20,14 @@
 // planner.solver.max_time_s=10 makes them repeat exactly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
-//                    [--pipeline] [--log FILE.csv]
+//                    [--pipeline [--truth-velocity]] [--log FILE.csv]
 //
 // C is sim, bridge, planner or scenario (as dynavoid-run --set; with --pipeline also
 // camera, egomotion, perception). Prints one summary line (key=value) and, with --trace,
 // one line per collision with the planner's view (and perception's, with --pipeline).
+// --truth-velocity (diagnostic, with --pipeline): each reported obstacle's velocity is
+// replaced by the nearest mover's true velocity (within 0.5 m), to tell the share of
+// velocity errors in the collisions from that of detection and position.
 // Exit 0: the mission completed without collision; 1: otherwise; 2: bad input.
 #include <algorithm>
 #include <array>
@@ -157,6 +160,10 @@ struct Options {
   std::map<std::string, std::vector<std::string>> sets;  // component -> key=value
   bool trace = false;
   bool pipeline = false;  // camera + egomotion + perception cores instead of the oracle
+  // Diagnostic (with --pipeline): each reported mover's velocity replaced by the
+  // velocity of the nearest moving truth within 0.5 m, to tell velocity errors from
+  // detection and position errors.
+  bool truth_velocity = false;
   std::string log;  // CSV of every planning step
 };
 
@@ -184,6 +191,8 @@ int main(int argc, char** argv) {
       opt.log = argv[++i];
     } else if (a == "--trace") {
       opt.trace = true;
+    } else if (a == "--truth-velocity") {
+      opt.truth_velocity = true;
     } else if (a == "--pipeline") {
 #if DYNAVOID_SIM_LOOP_PIPELINE
       opt.pipeline = true;
@@ -421,6 +430,7 @@ int main(int argc, char** argv) {
         if (cam->process(depth_frame.view(), camera_cloud) == camera::FrameStatus::kOk &&
             ego->process(camera_cloud, world_cloud) == egomotion::EgoStatus::kOk) {
           const ObstacleSet& set = perc->process(world_cloud.cloud, world_cloud.camera_pose, f.intrinsics);
+          ObstacleSet aided;
           // Velocities against the nearest moving truth within 0.5 m horizontally (at
           // least 0.5 m/s): the along-track ratio v . v_true / |v_true|^2 and the error.
           auto mover_near = [&](const Eigen::Vector3d& p) -> const sim::ObstacleTruth* {
@@ -474,7 +484,22 @@ int main(int argc, char** argv) {
             if (tr.has_velocity_obs)
               if (const sim::ObstacleTruth* g = mover_near(tr.position))
                 obs_ratios.push_back(along(tr.velocity_obs, *g));
-          session.on_obstacles(set);
+          if (opt.truth_velocity) {
+            aided = set;
+            for (auto& o : aided.obstacles) {
+              if (o.from_static_map) continue;
+              const sim::ObstacleTruth* best = nullptr;
+              double bd = 0.5;
+              for (const auto& g : simulator.ground_truth().obstacles) {
+                const double d = (g.centroid - o.position).head<2>().norm();
+                if (g.dynamic && d < bd) bd = d, best = &g;
+              }
+              if (best) o.velocity = best->velocity;
+            }
+            session.on_obstacles(aided);
+          } else {
+            session.on_obstacles(set);
+          }
           plan(now);
           ++clouds_used;
         } else {

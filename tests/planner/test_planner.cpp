@@ -67,6 +67,36 @@ TEST(PlannerStep, ObstaclePredictionUsesAllLatencyTerms) {
   EXPECT_NEAR(planner.prepared_obstacles()[0].box_min.y(), 3 - 0.25 + 0.16, 1e-12);
 }
 
+TEST(PlannerStep, DynamicMarginWidensOnlyPerceivedMovers) {
+  // GIVEN the same mover (v = (0,1,0)) three times: as the oracle reports it (no
+  // covariance), as perception reports it (with one), and static with a covariance
+  PlannerParams p = fixed_params();
+  p.dynamic_margin_m = 0.15;
+  Planner planner(p);
+  ObstacleSet obs;
+  obs.stamp = 9.95;
+  obs.obstacles.push_back(obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0)));
+  Obstacle perceived = obstacle(Vector3d(5, -3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0));
+  perceived.covariance.diagonal().setConstant(0.01);
+  obs.obstacles.push_back(perceived);
+  Obstacle still = obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero());
+  still.covariance.diagonal().setConstant(0.01);
+  obs.obstacles.push_back(still);
+  planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2),
+               10.0, 0.0);
+  ASSERT_EQ(planner.prepared_obstacles().size(), 3u);
+  const auto width = [&](int i) {
+    return planner.prepared_obstacles()[static_cast<std::size_t>(i)].box_max -
+           planner.prepared_obstacles()[static_cast<std::size_t>(i)].box_min;
+  };
+  // THEN only the perceived mover is wider, by the margin on each side, horizontally
+  EXPECT_NEAR(width(0).x(), 0.5, 1e-12);
+  EXPECT_NEAR(width(1).x(), 0.8, 1e-12);
+  EXPECT_NEAR(width(1).y(), 0.8, 1e-12);
+  EXPECT_NEAR(width(1).z(), 1.8, 1e-12);
+  EXPECT_NEAR(width(2).x(), 0.5, 1e-12);
+}
+
 TEST(PlannerStep, StaleObstaclesBrakeToHover) {
   // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s, j_max 20
   PlannerParams p = fixed_params();

@@ -38,6 +38,7 @@ Validation PlannerParams::validate() const {
           require_positive("yaw_min_speed", yaw_min_speed),
           require_non_negative("view_half_angle_deg", view_half_angle_deg),
           require_non_negative("blind_speed", blind_speed),
+          require_non_negative("dynamic_margin_m", dynamic_margin_m),
           require_non_negative("yaw_scan_deg", yaw_scan_deg),
           require_positive("yaw_scan_period_s", yaw_scan_period_s),
       }))
@@ -108,6 +109,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("yaw_min_speed", p.yaw_min_speed);
   r.get("view_half_angle_deg", p.view_half_angle_deg);
   r.get("blind_speed", p.blind_speed);
+  r.get("dynamic_margin_m", p.dynamic_margin_m);
   r.get("yaw_scan_deg", p.yaw_scan_deg);
   r.get("yaw_scan_period_s", p.yaw_scan_period_s);
   r.get("unknown_with_velocity_dynamic", p.unknown_with_velocity_dynamic);

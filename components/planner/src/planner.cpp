@@ -167,6 +167,13 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
     const Eigen::Vector3d shift = predict_obstacle(Eigen::Vector3d::Zero(), po.velocity, tau_obs);
     po.box_min = o.aabb_min + shift;
     po.box_max = o.aabb_max + shift;
+    if (po.dynamic && params_.dynamic_margin_m > 0 && !o.covariance.isZero()) {
+      // A perceived mover's position and velocity are estimates (it comes with a
+      // covariance; the sim's oracle gives none): a wider box.
+      const Eigen::Vector3d m(params_.dynamic_margin_m, params_.dynamic_margin_m, 0);
+      po.box_min -= m;
+      po.box_max += m;
+    }
     const double dist = (start.p.cwiseMax(po.box_min).cwiseMin(po.box_max) - start.p).norm();
     if (dist > params_.obstacle_range_m) {
       ++r.obstacles_out_of_range;

@@ -100,6 +100,10 @@ struct PlannerParams {
   /// report_unconfirmed_velocity: a mover not yet confirmed) is treated as dynamic
   /// (extension). false: every unknown obstacle is static, as before.
   bool unknown_with_velocity_dynamic = true;
+  /// m, the boxes of dynamic obstacles that come with a covariance (perceived: an
+  /// estimate; the sim's oracle reports none) are widened horizontally by this on top
+  /// of r_safe (extension). 0: off.
+  double dynamic_margin_m = 0.15;
   SolverParams solver;
   FrontEndParams frontend;
 
