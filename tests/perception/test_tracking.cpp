@@ -252,6 +252,7 @@ TEST(PerceptionClassification, MovingObstacleIsDynamicThenCoastsForTkf) {
   EXPECT_NEAR(seen.velocity.x(), 0.0, 0.05);
   EXPECT_NEAR(seen.position.y(), -0.5 + last * kFrame, 0.05);
   EXPECT_GT(seen.covariance(0, 0), 0.0);
+  EXPECT_GT(seen.point_count, 0u);
   // WHEN it disappears, it coasts on its filter for t_kf = 0.7 s
   const ObstacleSet* out = nullptr;
   for (int k = last + 1; k <= last + 20; ++k)
@@ -262,6 +263,7 @@ TEST(PerceptionClassification, MovingObstacleIsDynamicThenCoastsForTkf) {
   EXPECT_EQ(coast.cls, ObstacleClass::kDynamic);
   EXPECT_NEAR(coast.position.y(), seen.position.y() + seen.velocity.y() * 20 * kFrame, 1e-6);
   EXPECT_NEAR(coast.aabb_max.y() - coast.aabb_min.y(), seen.aabb_max.y() - seen.aabb_min.y(), 1e-9);
+  EXPECT_EQ(coast.point_count, 0u);  // predicted (ObstacleArray.idl)
   per.process(cloud_at((last + 21) * kFrame + 0.01, {}), cam, intrinsics());
   // THEN after more than t_kf it is deleted
   EXPECT_TRUE(per.obstacles().obstacles.empty());

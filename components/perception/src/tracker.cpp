@@ -564,7 +564,10 @@ Obstacle Tracker::make_obstacle(const Track& tr) const {
 }
 
 void Tracker::report(std::vector<Obstacle>& out) const {
-  for (const auto& tr : tracks_) out.push_back(make_obstacle(tr));
+  for (const auto& tr : tracks_) {
+    out.push_back(make_obstacle(tr));
+    if (tr.cluster < 0) out.back().point_count = 0;  // predicted, not seen this frame (IDL)
+  }
   for (const auto& o : retired_) out.push_back(o);
 }
 
