@@ -4,6 +4,7 @@
 // components/perception (no DDS); this node adapts the flat WorldCloud to it and
 // its ObstacleSet back to the flat ObstacleArray, stamped with the cloud's stamp.
 #include <cmath>
+#include <cstdint>
 
 #include "ObstacleArray.h"
 #include "ObstacleArrayPubSubTypes.h"
@@ -15,6 +16,26 @@
 
 using namespace dynavoid;
 using namespace dynavoid::runtime;
+
+namespace {
+// The core's counters published on dynavoid/diagnostics (monotonic, since start):
+// what the tracker did with the clusters, for dynavoid-spy and the logs.
+using TrackerCount = std::uint64_t perception::TrackerCounters::*;
+struct NamedCount {
+  const char* name;
+  TrackerCount member;
+};
+constexpr NamedCount kTrackerCounts[] = {
+    {"tracks_created", &perception::TrackerCounters::created},
+    {"tracks_deleted", &perception::TrackerCounters::deleted_unmatched},
+    {"tracks_to_static_map", &perception::TrackerCounters::dropped_static},
+    {"tracks_overflow", &perception::TrackerCounters::overflow},
+    {"tracks_reidentified", &perception::TrackerCounters::reidentified},
+    {"duplicates_taken_over", &perception::TrackerCounters::duplicates_taken_over},
+    {"count_change_rejected", &perception::TrackerCounters::count_change_rejected},
+    {"maneuvers", &perception::TrackerCounters::maneuvers},
+};
+}  // namespace
 
 int main(int argc, char** argv) {
   CommonOptions o;
@@ -31,8 +52,11 @@ int main(int argc, char** argv) {
     msg::ObstacleArray out;
     Cloud cloud;
     perception::PerceptionCounters last{};
-    for (const char* c : {"clouds_in", "invalid_clouds", "out_of_order", "empty_clouds", "nan_points"})
+    perception::TrackerCounters last_tracker{};
+    for (const char* c : {"clouds_in", "invalid_clouds", "out_of_order", "empty_clouds", "nan_points",
+                          "clusters", "merges_split"})
       ctx.diag().declare(c);
+    for (const auto& n : kTrackerCounts) ctx.diag().declare(n.name);
     Reader<msg::WorldCloudPubSubType> in_r(
         ctx.participant(), "dynavoid/cloud_world", Qos::kSensor,
         [&](const msg::WorldCloud& m, const auto&) {
@@ -74,7 +98,12 @@ int main(int argc, char** argv) {
           }
           ctx.diag().count("empty_clouds", c.empty_clouds - last.empty_clouds);
           ctx.diag().count("nan_points", c.nan_points - last.nan_points);
+          ctx.diag().count("clusters", c.clusters - last.clusters);
+          ctx.diag().count("merges_split", c.merges_split - last.merges_split);
           last = c;
+          const auto& tc = core.tracker().counters();
+          for (const auto& n : kTrackerCounts) ctx.diag().count(n.name, tc.*n.member - last_tracker.*n.member);
+          last_tracker = tc;
           convert::to_msg(set, out);
           // Stamp = the cloud's stamp (DESIGN.md 1), whatever the core set.
           convert::to_msg(cloud.stamp, out.header().stamp());
