@@ -12,6 +12,7 @@
 //       the clouds, NaN points, clusters and created tracks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>

@@ -589,6 +589,20 @@ int main(int argc, char** argv) {
           std::printf("reported=none ");
       }
 #endif
+      {  // what the planner's last step used nearest the crosser (its memory included)
+        const Eigen::Vector3d c_true = truth.p + rel;
+        const planner::PlannerObstacle* near = nullptr;
+        double dn = 1e9;
+        for (const auto& po : P) {
+          const double d = (0.5 * (po.box_min + po.box_max) - c_true).head<2>().norm();
+          if (d < dn) dn = d, near = &po;
+        }
+        if (near)
+          std::printf("planned=(d %.2f dyn %d v %.2f,%.2f) ", dn, near->dynamic ? 1 : 0,
+                      near->velocity.x(), near->velocity.y());
+        else
+          std::printf("planned=none ");
+      }
       if (ks != known_since.end() && first_sight.count(c.obstacle_id)) {
         const auto& f = first_sight[c.obstacle_id];
         std::printf("first_sight=(range %.2f bearing %.0f speed %.2f) ", f[0], f[1], f[2]);
