@@ -28,6 +28,7 @@ struct NamedCount {
 constexpr NamedCount kTrackerCounts[] = {
     {"tracks_created", &perception::TrackerCounters::created},
     {"tracks_deleted", &perception::TrackerCounters::deleted_unmatched},
+    {"tracks_seen_through", &perception::TrackerCounters::deleted_seen_through},
     {"tracks_to_static_map", &perception::TrackerCounters::dropped_static},
     {"tracks_overflow", &perception::TrackerCounters::overflow},
     {"tracks_reidentified", &perception::TrackerCounters::reidentified},
