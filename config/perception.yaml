@@ -90,6 +90,8 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   accel_window: 0.5       # s, track-point samples of that fit (at least 5, spanning half of it)
   accel_max: 4.0          # m/s^2, bound on the estimate
   accel_min_snr: 2.0      # the along-track estimate is used when above this many of its standard deviations; 0: always
+  accel_horizontal: true  # the way travelled in the horizontal plane (ground movers; a gait's vertical jitter tilted a 3-D
+                          # one upright near a turn's apex: hover vel_err 0.216 against 0.241 m/s); false: 3-D (fliers)
   accel_max_camera_speed: 0.5  # m/s, only while the camera is slower (a moving camera's track points drift with
                           # range and view, read as acceleration: crossing-20 at 2 m/s 0.32 against 0.26 m/s); 0: always
 feature:                  # normalisation of the feature vector (eq. 1) to 0-1

@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
     if (!trace_path.empty()) {
       trace.open(trace_path);
       trace << "t,id,cls,points,mx,my,mz,tpx,tpy,tpz,has_vobs,vox,voy,voz,kvx,kvy,kvz,"
-               "gt_id,gt_dynamic,gt_dist,gvx,gvy,gvz,ax,ay,az,h0,h1,e0x,e0y,e1x,e1y,zlo,zhi\n";
+               "gt_id,gt_dynamic,gt_dist,gvx,gvy,gvz,ax,ay,az,h0,h1,e0x,e0y,e1x,e1y,zlo,zhi,o0,o1\n";
     }
     testing::ChainFrame f;
     evaluator::GroundTruthFrame gt;
@@ -181,7 +181,8 @@ int main(int argc, char** argv) {
           trace << ',' << tr.accel.x() << ',' << tr.accel.y() << ',' << tr.accel.z() << ','
                 << int(c.edge_hidden[0]) << ',' << int(c.edge_hidden[1]) << ',' << c.edge[0].x() << ','
                 << c.edge[0].y() << ',' << c.edge[1].x() << ',' << c.edge[1].y() << ',' << c.aabb_min.z() << ','
-                << c.aabb_max.z() << '\n';
+                << c.aabb_max.z() << ',' << int(c.edge_occluded[0]) << ','
+                << int(c.edge_occluded[1]) << '\n';
         }
       }
       gt.stamp = f.truth.stamp;

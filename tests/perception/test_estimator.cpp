@@ -594,12 +594,18 @@ struct TurnResult {
   double max_accel_x = 0;   ///< largest |a_x| fed to the prediction
   double accel_y_mid = 0;   ///< a_y fed to the prediction at t = 1.2 s
   double mean_vx = 0;       ///< mean |v_x| of the filter over the turn (the truth: 0)
+  double max_accel_z = 0;   ///< largest |a_z| fed to the prediction
+  double mean_vz = 0;       ///< mean |v_z| of the filter over the turn (the truth: 0)
 };
 
 // camera_speed: the camera flies along -x (away from the face) at this speed.
-TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0) {
+// bob: its height bobs by +-bob at 2 Hz (a gait's vertical jitter); horizontal:
+// kf.accel_horizontal.
+TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0, double bob = 0.0,
+                    bool horizontal = true) {
   PerceptionParams p = paper();
   p.kf.accel_input = accel;
+  p.kf.accel_horizontal = horizontal;
   p.kf.maneuver_nis = 0;
   Perception per(p);
   TurnResult r;
@@ -608,22 +614,25 @@ TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0) {
     const double t = k * kFrame;
     // swing: the face's depth swings by +-swing at 2 Hz (a walker's gait, across its way).
     std::vector<PointRGB> pts;
-    add_front_face(pts, 4.0 + swing * std::sin(2 * M_PI * 2.0 * t), turning_y(t), 1.0, 0.25,
-                   0.25, 0.05, 200, 200, 40);
+    add_front_face(pts, 4.0 + swing * std::sin(2 * M_PI * 2.0 * t), turning_y(t),
+                   1.0 + bob * std::sin(2 * M_PI * 2.0 * t), 0.25, 0.25, 0.05, 200, 200, 40);
     per.process(cloud_at(t, pts), camera_pose({-camera_speed * t, 0, 1}), intrinsics());
     for (const auto& tr : per.tracker().tracks()) {
       if (tr.cluster < 0) continue;
       r.max_accel_x = std::max(r.max_accel_x, std::abs(tr.accel.x()));
+      r.max_accel_z = std::max(r.max_accel_z, std::abs(tr.accel.z()));
       if (k == 36) r.accel_y_mid = tr.accel.y();
       if (t >= 0.9 && t <= 1.9) {
         r.mean_err += std::abs(tr.kf.velocity().y() - turning_vy(t));
         r.mean_vx += std::abs(tr.kf.velocity().x());
+        r.mean_vz += std::abs(tr.kf.velocity().z());
         ++n;
       }
     }
   }
   r.mean_err /= std::max(n, 1);
   r.mean_vx /= std::max(n, 1);
+  r.mean_vz /= std::max(n, 1);
   return r;
 }
 }  // namespace
@@ -674,6 +683,22 @@ TEST(PerceptionEstimator, AccelerationInputIgnoresASwingAcrossTheWayAndAMovingCa
   // THEN no input is fed (a = 0, the paper's filter)
   EXPECT_EQ(moving.accel_y_mid, 0.0);
   EXPECT_EQ(moving.max_accel_x, 0.0);
+}
+
+TEST(PerceptionEstimator, AccelerationInputStaysHorizontalUnderAVerticalBob) {
+  // GIVEN the turn with the face bobbing +-4 cm at 2 Hz (a gait's vertical jitter),
+  // the fit's way travelled taken in 3-D or in the horizontal plane (the default)
+  const TurnResult tilted = run_turn(true, 0.0, 0.0, 0.04, false);
+  const TurnResult level = run_turn(true, 0.0, 0.0, 0.04, true);
+  // THEN in 3-D, near the apex (where the way in the window is short) the bob tilts
+  // the way upright and a vertical acceleration is fed, which the filter integrates
+  EXPECT_GT(tilted.max_accel_z, 1.0);
+  // while in the plane none is, the filter's vertical velocity stays lower, and the
+  // turn itself is followed as well
+  EXPECT_EQ(level.max_accel_z, 0.0);
+  EXPECT_LT(level.mean_vz, tilted.mean_vz);
+  EXPECT_LT(level.mean_err, 0.25);
+  EXPECT_NEAR(level.accel_y_mid, -3.0, 1.0);
 }
 
 namespace {

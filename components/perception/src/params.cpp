@@ -168,6 +168,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("accel_window", p.kf.accel_window);
     c.get("accel_max", p.kf.accel_max);
     c.get("accel_min_snr", p.kf.accel_min_snr);
+    c.get("accel_horizontal", p.kf.accel_horizontal);
     c.get("accel_max_camera_speed", p.kf.accel_max_camera_speed);
     c.finish();
   }

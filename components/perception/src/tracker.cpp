@@ -130,7 +130,7 @@ struct AccelFit {
   Eigen::Vector3d way;  ///< unit principal direction of the samples (the way travelled)
 };
 std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window, TimeS since,
-                                         bool use_track_point) {
+                                         bool use_track_point, bool horizontal) {
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d rhs = Eigen::Matrix3d::Zero();  // column per axis
   int n = 0;
@@ -165,8 +165,17 @@ std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window
     rss += r.cwiseProduct(r);
     spread += (point(s) - mean) * (point(s) - mean).transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread);
-  return AccelFit{c.row(2).transpose(), rss / (n - 3) * m_inv(2, 2), eig.eigenvectors().col(2)};
+  Eigen::Vector3d way = Eigen::Vector3d::Zero();
+  if (horizontal) {
+    // Of the horizontal spread: near a turn's apex the way travelled in the window is
+    // short, and the track point's vertical jitter (a gait) would tilt it upright.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(spread.topLeftCorner<2, 2>());
+    way.head<2>() = eig.eigenvectors().col(1);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread);
+    way = eig.eigenvectors().col(2);
+  }
+  return AccelFit{c.row(2).transpose(), rss / (n - 3) * m_inv(2, 2), way};
 }
 
 TrackSample sample_of(TimeS t, const ClusterObservation& c) {
@@ -287,9 +296,10 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
                                camera_speed_ <= p_.kf.accel_max_camera_speed;
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
           tr.has_velocity_obs) {
-        if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point)) {
+        if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point,
+                                  p_.kf.accel_horizontal)) {
           // Only the component along the way travelled (the samples' principal
-          // direction): movers speed up, slow down and turn round along their way,
+          // direction, horizontal with kf.accel_horizontal): movers speed up, slow down and turn round along their way,
           // while a walker's gait swings its track point across it, which the fit
           // would read as acceleration. It is used when it stands out of the fit's
           // own noise by accel_min_snr.

@@ -38,6 +38,12 @@ struct KalmanParams {
   /// The along-track estimate is used only when it exceeds this many of its standard
   /// deviations (from the fit's residuals); 0: always.
   double accel_min_snr = 2.0;
+  /// The way travelled (the fit's principal direction) in the horizontal plane: the
+  /// obstacles walk, run and roll on the ground, and near a turn's apex, where the
+  /// way in the window is short, the track point's vertical jitter with the gait
+  /// tilted a 3-D direction upright and fed a vertical acceleration (perception-hover
+  /// vel_err 0.216 against 0.241 m/s). false: the 3-D principal direction (fliers).
+  bool accel_horizontal = true;
   /// m/s. Only while the camera is slower than this (hovering): from a moving camera
   /// the track point's offset on the surface changes with range and view, which the
   /// fit reads as acceleration (crossing-20 at 2 m/s: 0.32 against 0.26 m/s). 0: always.
