@@ -94,6 +94,8 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
                           # one upright near a turn's apex: hover vel_err 0.216 against 0.241 m/s); false: 3-D (fliers)
   accel_max_camera_speed: 0.5  # m/s, only while the camera is slower (a moving camera's track points drift with
                           # range and view, read as acceleration: crossing-20 at 2 m/s 0.32 against 0.26 m/s); 0: always
+  accel_max_camera_rate: 0.3   # rad/s, ... and turns slower (a turning camera slides the track points over their
+                          # surfaces too: crossing-20 pipeline, seeds 141-260, 1.52 against 1.73 collisions a world); 0: always
 feature:                  # normalisation of the feature vector (eq. 1) to 0-1
   max_points: 2000        # point count / max_points
   max_variance: 1.0       # m^2, position variance per axis / max_variance

@@ -600,9 +600,10 @@ struct TurnResult {
 
 // camera_speed: the camera flies along -x (away from the face) at this speed.
 // bob: its height bobs by +-bob at 2 Hz (a gait's vertical jitter); horizontal:
-// kf.accel_horizontal.
+// kf.accel_horizontal; yaw_rate: the camera turns at this rate (rad/s) through
+// heading 0 at the turn's middle.
 TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0, double bob = 0.0,
-                    bool horizontal = true) {
+                    bool horizontal = true, double yaw_rate = 0.0) {
   PerceptionParams p = paper();
   p.kf.accel_input = accel;
   p.kf.accel_horizontal = horizontal;
@@ -616,7 +617,8 @@ TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0, d
     std::vector<PointRGB> pts;
     add_front_face(pts, 4.0 + swing * std::sin(2 * M_PI * 2.0 * t), turning_y(t),
                    1.0 + bob * std::sin(2 * M_PI * 2.0 * t), 0.25, 0.25, 0.05, 200, 200, 40);
-    per.process(cloud_at(t, pts), camera_pose({-camera_speed * t, 0, 1}), intrinsics());
+    per.process(cloud_at(t, pts), camera_pose({-camera_speed * t, 0, 1}, yaw_rate * (t - 0.95)),
+                intrinsics());
     for (const auto& tr : per.tracker().tracks()) {
       if (tr.cluster < 0) continue;
       r.max_accel_x = std::max(r.max_accel_x, std::abs(tr.accel.x()));
@@ -683,6 +685,19 @@ TEST(PerceptionEstimator, AccelerationInputIgnoresASwingAcrossTheWayAndAMovingCa
   // THEN no input is fed (a = 0, the paper's filter)
   EXPECT_EQ(moving.accel_y_mid, 0.0);
   EXPECT_EQ(moving.max_accel_x, 0.0);
+}
+
+TEST(PerceptionEstimator, AccelerationInputIsOffWhileTheCameraTurns) {
+  // GIVEN the turn seen from a hovering camera that yaws at 0.35 rad/s (above
+  // kf.accel_max_camera_rate, 0.3: a vehicle turning round at a waypoint)
+  const TurnResult turning = run_turn(true, 0.0, 0.0, 0.0, true, 0.35);
+  // THEN no input is fed (the view of every obstacle turns: the track points slide
+  // over their surfaces, which the fit reads as acceleration)
+  EXPECT_EQ(turning.accel_y_mid, 0.0);
+  EXPECT_EQ(turning.max_accel_x, 0.0);
+  // GIVEN it yawing at 0.2 rad/s, below the gate: THEN the turn's deceleration is fed
+  const TurnResult slow = run_turn(true, 0.0, 0.0, 0.0, true, 0.2);
+  EXPECT_NEAR(slow.accel_y_mid, -3.0, 1.0);
 }
 
 TEST(PerceptionEstimator, AccelerationInputStaysHorizontalUnderAVerticalBob) {

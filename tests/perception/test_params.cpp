@@ -86,6 +86,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.accel_min_snr, d.kf.accel_min_snr);
   EXPECT_EQ(p.kf.accel_horizontal, d.kf.accel_horizontal);
   EXPECT_EQ(p.kf.accel_max_camera_speed, d.kf.accel_max_camera_speed);
+  EXPECT_EQ(p.kf.accel_max_camera_rate, d.kf.accel_max_camera_rate);
   EXPECT_EQ(p.size_hold_time, d.size_hold_time);
   EXPECT_EQ(p.static_map_veto, d.static_map_veto);
   EXPECT_EQ(p.early_velocity, d.early_velocity);

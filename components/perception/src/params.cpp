@@ -80,6 +80,7 @@ Validation PerceptionParams::validate() const {
       require_non_negative("kf.accel_max", kf.accel_max),
       require_non_negative("kf.accel_min_snr", kf.accel_min_snr),
       require_non_negative("kf.accel_max_camera_speed", kf.accel_max_camera_speed),
+      require_non_negative("kf.accel_max_camera_rate", kf.accel_max_camera_rate),
       require_positive("feature.max_points", feature.max_points),
       require_positive("feature.max_variance", feature.max_variance),
       require_positive("feature.max_volume", feature.max_volume),
@@ -170,6 +171,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("accel_min_snr", p.kf.accel_min_snr);
     c.get("accel_horizontal", p.kf.accel_horizontal);
     c.get("accel_max_camera_speed", p.kf.accel_max_camera_speed);
+    c.get("accel_max_camera_rate", p.kf.accel_max_camera_rate);
     c.finish();
   }
   {

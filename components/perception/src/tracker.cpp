@@ -292,8 +292,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       tr.push(sample_of(t, c));
       // From a moving camera the track point's surface offset changes with range and
       // view, which the fit reads as acceleration: only while the camera is slow.
-      const bool camera_slow = p_.kf.accel_max_camera_speed <= 0 ||
-                               camera_speed_ <= p_.kf.accel_max_camera_speed;
+      const bool camera_slow =
+          (p_.kf.accel_max_camera_speed <= 0 || camera_speed_ <= p_.kf.accel_max_camera_speed) &&
+          (p_.kf.accel_max_camera_rate <= 0 || camera_rate_ <= p_.kf.accel_max_camera_rate);
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
           tr.has_velocity_obs) {
         if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point,

@@ -48,6 +48,9 @@ struct KalmanParams {
   /// the track point's offset on the surface changes with range and view, which the
   /// fit reads as acceleration (crossing-20 at 2 m/s: 0.32 against 0.26 m/s). 0: always.
   double accel_max_camera_speed = 0.5;
+  /// rad/s, ... and turns slower than this: a turning camera slides the track points
+  /// over their surfaces as well (a vehicle turning round at a waypoint). 0: always.
+  double accel_max_camera_rate = 0.3;
 };
 
 /// Normalisation of the feature vector (eq. 1) to 0-1; every element is clipped.
