@@ -128,6 +128,7 @@ struct AccelFit {
   Eigen::Vector3d a;
   Eigen::Vector3d var;  ///< (m/s^2)^2 per axis
   Eigen::Vector3d way;  ///< unit principal direction of the samples (the way travelled)
+                        ///< (of their horizontal spread, z = 0, with `horizontal`)
 };
 std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window, TimeS since,
                                          bool use_track_point, bool horizontal) {
@@ -290,19 +291,21 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         obs_age = t - s.t;
       }
       tr.push(sample_of(t, c));
-      // From a moving camera the track point's surface offset changes with range and
-      // view, which the fit reads as acceleration: only while the camera is slow.
+      // From a moving or turning camera the track point's surface offset changes with
+      // range and view, which the fit reads as acceleration: only while the camera is
+      // slow and turns slowly.
       const bool camera_slow =
           (p_.kf.accel_max_camera_speed <= 0 || camera_speed_ <= p_.kf.accel_max_camera_speed) &&
           (p_.kf.accel_max_camera_rate <= 0 || camera_rate_ <= p_.kf.accel_max_camera_rate);
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
           tr.has_velocity_obs) {
         if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point,
-                                  p_.kf.accel_horizontal)) {
+                                      p_.kf.accel_horizontal)) {
           // Only the component along the way travelled (the samples' principal
-          // direction, horizontal with kf.accel_horizontal): movers speed up, slow down and turn round along their way,
-          // while a walker's gait swings its track point across it, which the fit
-          // would read as acceleration. It is used when it stands out of the fit's
+          // direction, of their horizontal spread with kf.accel_horizontal): movers
+          // speed up, slow down and turn round along their way, while a walker's gait
+          // swings its track point across it and bobs it, which the fit would read as
+          // acceleration. It is used when it stands out of the fit's
           // own noise by accel_min_snr.
           const Eigen::Vector3d& u = f->way;
           const double a_along = u.dot(f->a);
