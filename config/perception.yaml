@@ -91,7 +91,7 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   accel_max: 4.0          # m/s^2, bound on the estimate
   accel_min_snr: 2.0      # the along-track estimate is used when above this many of its standard deviations; 0: always
   accel_horizontal: true  # the way travelled in the horizontal plane (ground movers; a gait's vertical jitter tilted a 3-D
-                          # one upright near a turn's apex: hover vel_err 0.216 against 0.241 m/s); false: 3-D (fliers)
+                          # one upright near a turn's apex: hover vel_err 0.215 against 0.241 m/s); false: 3-D (fliers)
   accel_max_camera_speed: 0.5  # m/s, only while the camera is slower (a moving camera's track points drift with
                           # range and view, read as acceleration: crossing-20 at 2 m/s 0.32 against 0.26 m/s); 0: always
   accel_max_camera_rate: 0.3   # rad/s, ... and turns slower (a turning camera slides the track points over their

@@ -233,10 +233,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // is a merge, split or occlusion, not a displacement: no velocity observation.
       const auto count_ok = [&](const TrackSample& s) {
         if (p_.max_count_change <= 0) return true;
-        if (p_.count_guard_max_camera_speed > 0 &&
-            camera_speed_ > p_.count_guard_max_camera_speed)
-          return true;
-        if (p_.count_guard_max_camera_rate > 0 && camera_rate_ > p_.count_guard_max_camera_rate)
+        if (!camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate))
           return true;
         const double a = s.point_count, b = c.point_count;
         return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
@@ -295,8 +292,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // range and view, which the fit reads as acceleration: only while the camera is
       // slow and turns slowly.
       const bool camera_slow =
-          (p_.kf.accel_max_camera_speed <= 0 || camera_speed_ <= p_.kf.accel_max_camera_speed) &&
-          (p_.kf.accel_max_camera_rate <= 0 || camera_rate_ <= p_.kf.accel_max_camera_rate);
+          camera_within(p_.kf.accel_max_camera_speed, p_.kf.accel_max_camera_rate);
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
           tr.has_velocity_obs) {
         if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point,
@@ -305,8 +301,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           // direction, of their horizontal spread with kf.accel_horizontal): movers
           // speed up, slow down and turn round along their way, while a walker's gait
           // swings its track point across it and bobs it, which the fit would read as
-          // acceleration. It is used when it stands out of the fit's
-          // own noise by accel_min_snr.
+          // acceleration. It is used when it stands out of the fit's own noise by
+          // accel_min_snr.
           const Eigen::Vector3d& u = f->way;
           const double a_along = u.dot(f->a);
           const double sd = std::sqrt(u.cwiseProduct(u).dot(f->var));
@@ -497,9 +493,7 @@ void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation
   if (p_.reid_duplicate_color_distance <= 0 || !p_.use_feature_vector) return;
   // Only while the camera is slow, as the count guard: from a moving camera new
   // tracks start beside coasting ones all the time (the view clips and uncovers).
-  if ((p_.count_guard_max_camera_speed > 0 && camera_speed_ > p_.count_guard_max_camera_speed) ||
-      (p_.count_guard_max_camera_rate > 0 && camera_rate_ > p_.count_guard_max_camera_rate))
-    return;
+  if (!camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate)) return;
   const double gate2 = p_.reid_gate * p_.reid_gate;
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     Track& d = tracks_[static_cast<std::size_t>(i)];

@@ -42,7 +42,7 @@ struct KalmanParams {
   /// obstacles walk, run and roll on the ground, and near a turn's apex, where the
   /// way in the window is short, the track point's vertical jitter with the gait
   /// tilted a 3-D direction upright and fed a vertical acceleration (perception-hover
-  /// vel_err 0.216 against 0.241 m/s). false: the 3-D principal direction (fliers).
+  /// vel_err 0.215 against 0.241 m/s (replay)). false: the 3-D principal direction (fliers).
   bool accel_horizontal = true;
   /// m/s. Only while the camera is slower than this (hovering): from a moving camera
   /// the track point's offset on the surface changes with range and view, which the

@@ -162,6 +162,12 @@ class Tracker {
 
  private:
   double camera_speed_ = 0, camera_rate_ = 0;  // m/s, rad/s: set_camera_motion()
+  /// The camera moves no faster than max_speed and turns no faster than max_rate
+  /// (each bound off at 0).
+  bool camera_within(double max_speed, double max_rate) const {
+    return (max_speed <= 0 || camera_speed_ <= max_speed) &&
+           (max_rate <= 0 || camera_rate_ <= max_rate);
+  }
   struct Pair {
     double cost;
     int track;
