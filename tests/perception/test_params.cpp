@@ -80,6 +80,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.occlusion_completion, d.occlusion_completion);
   EXPECT_EQ(p.kf.maneuver_nis, d.kf.maneuver_nis);
   EXPECT_EQ(p.kf.maneuver_min_window, d.kf.maneuver_min_window);
+  EXPECT_EQ(p.kf.border_guard, d.kf.border_guard);
   EXPECT_EQ(p.kf.accel_input, d.kf.accel_input);
   EXPECT_EQ(p.kf.accel_window, d.kf.accel_window);
   EXPECT_EQ(p.kf.accel_max, d.kf.accel_max);

@@ -1,6 +1,7 @@
 // Perception end to end on hand-built scenes: matching with the feature vector
 // (paper Fig. 3), the track point (Fig. 4), S_c rule, t_kf deletion, FOV overlap,
 // static map, bad input.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -355,6 +356,53 @@ TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeE
   EXPECT_NEAR(v_tp.y(), -0.5, 0.15);
   EXPECT_NEAR(v_edge.y(), -1.0, 0.1);
   EXPECT_NEAR(v_edge.x(), 0.0, 0.1);
+}
+
+TEST(PerceptionEdgeVelocity, APairClippedByTheBorderIsNoManoeuvreAndNoAcceleration) {
+  // GIVEN a 0.6 m wide face 4 m ahead moving left (+y) at 1 m/s, confirmed dynamic in
+  // the clear, then leaving the view by its left border (y = 4 * 212 / 230 = 3.69 m)
+  // from frame 30; at frame 38, half out, its points lie 0.3 m back for one frame (the
+  // outline of a body leaving the view beside a moving vehicle jumps like this): the
+  // pairs ending and starting there observe -0.5 and +2.5 m/s, beyond the manoeuvre gate
+  struct Run {
+    double v_before = NAN;  // filter velocity at frame 37, clipped, before the glitch
+    double worst = 0;       // largest filter error from frame 38 on
+  };
+  auto run = [](bool guard) {
+    PerceptionParams p;
+    p.max_count_change = 0;  // the visible part shrinks: keep the count guard out of it
+    p.kf.border_guard = guard;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    Run r;
+    for (int k = 0; k <= 45; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> face, pts;
+      add_front_face(face, 4.0, 2.4 + 1.0 * t - (k == 38 ? 0.3 : 0.0), 1.0, 0.3, 0.3, 0.05, 200, 200, 40);
+      for (const auto& q : face)
+        if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      const auto& tracks = per.tracker().tracks();
+      EXPECT_EQ(tracks.size(), 1u);
+      if (tracks.size() != 1) return r;
+      if (k == 37) {
+        EXPECT_EQ(tracks[0].cls, ObstacleClass::kDynamic);
+        EXPECT_TRUE(tracks[0].border_obs);
+        r.v_before = tracks[0].kf.velocity().y();
+      }
+      if (k >= 38) r.worst = std::max(r.worst, std::abs(tracks[0].kf.velocity().y() - 1.0));
+    }
+    return r;
+  };
+  // THEN unguarded, the acceleration fit reads the visible part's slowing centroid
+  // (its track point) and the filter slows before the glitch; then a manoeuvre reset
+  // on each glitched pair hands the filter the glitch
+  const Run open = run(false), guarded = run(true);
+  EXPECT_LT(open.v_before, 0.85);
+  EXPECT_GT(open.worst, 1.0);
+  // AND guarded (the default) the filter keeps the velocity it had in the clear
+  EXPECT_NEAR(guarded.v_before, 1.0, 0.03);
+  EXPECT_LT(guarded.worst, 0.4);
 }
 
 TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlidingFronts) {

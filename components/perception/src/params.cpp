@@ -165,6 +165,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("p0_diag", p.kf.p0_diag);
     c.get("maneuver_nis", p.kf.maneuver_nis);
     c.get("maneuver_min_window", p.kf.maneuver_min_window);
+    c.get("border_guard", p.kf.border_guard);
     c.get("accel_input", p.kf.accel_input);
     c.get("accel_window", p.kf.accel_window);
     c.get("accel_max", p.kf.accel_max);

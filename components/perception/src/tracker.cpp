@@ -44,6 +44,7 @@ void Tracker::predict(TimeS t) {
     tr.cluster = -1;
     tr.has_velocity_obs = false;
     tr.occlusion_obs = false;
+    tr.border_obs = false;
   }
 }
 
@@ -267,6 +268,12 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         if (occlusion_pair) ++counters_.occlusion_observations;
         tr.occlusion_obs = occlusion_pair;
         const TrackSample& s = tr.sample(best);
+        // At the image border at either end (an edge hidden, not by an occluder): the
+        // cluster is the visible part of an obstacle entering or leaving the view.
+        const auto at_border = [](const auto& hidden, const auto& occluded) {
+          return (hidden[0] && !occluded[0]) || (hidden[1] && !occluded[1]);
+        };
+        tr.border_obs = at_border(s.edge_hidden, s.edge_occluded) || at_border(c.edge_hidden, c.edge_occluded);
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         tr.velocity_obs = (now - then) / (t - s.t);
@@ -290,11 +297,12 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       tr.push(sample_of(t, c));
       // From a moving or turning camera the track point's surface offset changes with
       // range and view, which the fit reads as acceleration: only while the camera is
-      // slow and turns slowly.
+      // slow and turns slowly. Nor from a pair clipped by the image border
+      // (kf.border_guard): the visible part's centroid slows as the body leaves the view.
       const bool camera_slow =
           camera_within(p_.kf.accel_max_camera_speed, p_.kf.accel_max_camera_rate);
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
-          tr.has_velocity_obs) {
+          tr.has_velocity_obs && !(p_.kf.border_guard && tr.border_obs)) {
         if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point,
                                       p_.kf.accel_horizontal)) {
           // Only the component along the way travelled (the samples' principal
@@ -323,11 +331,14 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // An occlusion pair's velocity is noisier (a free edge swings with the limbs).
       Mat6 r = r_;
       if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
-      if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic) {
+      if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic &&
+          !(p_.kf.border_guard && tr.border_obs)) {
         // Manoeuvre: a velocity innovation beyond the gate (normalised innovation
         // squared, 3 dof) means the constant-velocity model broke (a turn, a stop, a
         // reversal); the filter's covariance is reset towards the initial one so that
-        // it follows the observation instead of lagging behind it.
+        // it follows the observation instead of lagging behind it. Not on a pair
+        // clipped by the image border (kf.border_guard): there a large innovation is
+        // the visible part jumping, and a reset would hand the filter that jump.
         const Eigen::Vector3d dv = tr.velocity_obs - tr.kf.velocity();
         const Eigen::Matrix3d s_vv = tr.kf.P().block<3, 3>(3, 3) + r.block<3, 3>(3, 3);
         if (dv.dot(s_vv.ldlt().solve(dv)) > p_.kf.maneuver_nis) {

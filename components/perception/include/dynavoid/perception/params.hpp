@@ -28,6 +28,13 @@ struct KalmanParams {
   /// s. For d_t after a manoeuvre the velocity observation uses the oldest sample
   /// taken since the manoeuvre, once it is at least this old (not one across it).
   double maneuver_min_window = 0.066;
+  /// A displacement pair whose cluster is clipped by the image border at either end
+  /// (an edge hidden by the border: the obstacle is entering or leaving the view)
+  /// resets no manoeuvre and feeds no acceleration fit (its track points are the
+  /// visible part's, not the body's). A mover leaving the view beside a passing
+  /// vehicle gives such pairs, and a reset on each of them replaced a converged
+  /// velocity by the last noisy one. false: such pairs are treated as any other.
+  bool border_guard = true;
   /// Eq. 2's control input a_{t-1} (extension; the paper sets it to 0): a matched
   /// track's acceleration from a quadratic fit of its track points over
   /// accel_window, fed to the prediction (B a) and used to refer the velocity

@@ -42,6 +42,7 @@ struct Track {
   int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
   bool has_velocity_obs = false;             ///< a velocity observation this frame
   bool occlusion_obs = false;                ///< ... from a count-rejected pair (occlusion_velocity)
+  bool border_obs = false;                   ///< ... from a pair clipped by the image border at either end
   /// Eq. 2's a_{t-1} for the next prediction (kf.accel_input), zero when unknown.
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
