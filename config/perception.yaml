@@ -88,7 +88,7 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   maneuver_min_window: 0.066  # s, after a manoeuvre: velocity from samples since it, this old at least
   border_guard: true      # a pair whose cluster is clipped by the image border at either end (entering or leaving
                           # the view) resets no manoeuvre and feeds no acceleration fit: crossing-20 pipeline, seeds
-                          # 141-260, 1.52 -> 1.22 collisions a world, vel_err 0.54 -> 0.45 m/s; false: as any pair
+                          # 141-380, 1.58 -> 1.34 collisions a world, vel_err 0.54 -> 0.45 m/s; false: as any pair
   accel_input: true       # eq. 2's a_{t-1} from a quadratic fit of the track points (extension); false: 0 (paper)
   accel_window: 0.5       # s, track-point samples of that fit (at least 5, spanning half of it)
   accel_max: 4.0          # m/s^2, bound on the estimate
