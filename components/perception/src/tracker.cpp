@@ -268,7 +268,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         if (occlusion_pair) ++counters_.occlusion_observations;
         tr.occlusion_obs = occlusion_pair;
         const TrackSample& s = tr.sample(best);
-        // At the image border at either end (an edge hidden, not by an occluder): the
+        // At the image border at either end: an edge hidden, not by an occluder (at the
+        // border mark_hidden_edges sets edge_hidden and skips the occluder scan). The
         // cluster is the visible part of an obstacle entering or leaving the view.
         const auto at_border = [](const auto& hidden, const auto& occluded) {
           return (hidden[0] && !occluded[0]) || (hidden[1] && !occluded[1]);
