@@ -99,6 +99,20 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
                           # range and view, read as acceleration: crossing-20 at 2 m/s 0.32 against 0.26 m/s); 0: always
   accel_max_camera_rate: 0.3   # rad/s, ... and turns slower (a turning camera slides the track points over their
                           # surfaces too: crossing-20 pipeline, seeds 141-260, 1.52 against 1.73 collisions a world); 0: always
+shape:                    # velocity from the cluster's shape (extension): the translation laying its points of d_t ago
+                          # on the current ones (translation-only ICP, then the centroids of the surface both share)
+  velocity: false         # true: that translation is a velocity pair's observation (the track point's where it fails);
+                          # hover replay vel_err 0.215 -> 0.203 m/s, but crossing-20 pipeline flights worse (README)
+  max_camera_speed: 0.5   # m/s, only while the camera is slower; 0: always
+  max_camera_rate: 0.3    # rad/s, ... and turns slower; 0: always
+  view_correction: false  # true: the track point's view correction applies to the translation too
+  max_points: 256         # points kept per cluster and frame (stride subsample)
+  cell: 0.15              # m, neighbour-search cell = the widest pairing distance
+  inlier_start: 0.15      # m, pairing distance of the first round ...
+  inlier_end: 0.1         # m, ... shrinking geometrically to this in the last
+  iterations: 8           # rounds at most (stops once a round moves < 1 mm)
+  min_inlier_share: 0.5   # of the current points paired at the end, else no result
+  common_radius: 0.1      # m, a point with a partner this near is on the common surface
 feature:                  # normalisation of the feature vector (eq. 1) to 0-1
   max_points: 2000        # point count / max_points
   max_variance: 1.0       # m^2, position variance per axis / max_variance

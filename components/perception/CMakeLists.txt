@@ -7,6 +7,7 @@ add_library(dynavoid_perception_core
   src/fov.cpp
   src/cluster_features.cpp
   src/tracker.cpp
+  src/shape_registration.cpp
   src/static_map.cpp
   src/perception.cpp)
 target_include_directories(dynavoid_perception_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -88,6 +88,17 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.accel_horizontal, d.kf.accel_horizontal);
   EXPECT_EQ(p.kf.accel_max_camera_speed, d.kf.accel_max_camera_speed);
   EXPECT_EQ(p.kf.accel_max_camera_rate, d.kf.accel_max_camera_rate);
+  EXPECT_EQ(p.shape.velocity, d.shape.velocity);
+  EXPECT_EQ(p.shape.max_camera_speed, d.shape.max_camera_speed);
+  EXPECT_EQ(p.shape.max_camera_rate, d.shape.max_camera_rate);
+  EXPECT_EQ(p.shape.view_correction, d.shape.view_correction);
+  EXPECT_EQ(p.shape.max_points, d.shape.max_points);
+  EXPECT_EQ(p.shape.cell, d.shape.cell);
+  EXPECT_EQ(p.shape.inlier_start, d.shape.inlier_start);
+  EXPECT_EQ(p.shape.inlier_end, d.shape.inlier_end);
+  EXPECT_EQ(p.shape.iterations, d.shape.iterations);
+  EXPECT_EQ(p.shape.min_inlier_share, d.shape.min_inlier_share);
+  EXPECT_EQ(p.shape.common_radius, d.shape.common_radius);
   EXPECT_EQ(p.size_hold_time, d.size_hold_time);
   EXPECT_EQ(p.static_map_veto, d.static_map_veto);
   EXPECT_EQ(p.early_velocity, d.early_velocity);
@@ -150,6 +161,14 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"feature.max_points", [](PerceptionParams& p) { p.feature.max_points = 0; }},
       {"feature.max_variance", [](PerceptionParams& p) { p.feature.max_variance = 0; }},
       {"feature.max_volume", [](PerceptionParams& p) { p.feature.max_volume = -2; }},
+      {"shape.max_camera_speed", [](PerceptionParams& p) { p.shape.max_camera_speed = -1; }},
+      {"shape.max_points", [](PerceptionParams& p) { p.shape.max_points = 4; }},
+      {"shape.cell", [](PerceptionParams& p) { p.shape.cell = 0; }},
+      {"shape.inlier_start", [](PerceptionParams& p) { p.shape.inlier_start = 0.2; }},  // wider than a cell
+      {"shape.inlier_end", [](PerceptionParams& p) { p.shape.inlier_end = 0.14; p.shape.inlier_start = 0.12; }},
+      {"shape.iterations", [](PerceptionParams& p) { p.shape.iterations = 0; }},
+      {"shape.min_inlier_share", [](PerceptionParams& p) { p.shape.min_inlier_share = 1.5; }},
+      {"shape.common_radius", [](PerceptionParams& p) { p.shape.common_radius = 0.5; }},
       {"static_map.voxel_size", [](PerceptionParams& p) { p.static_map.voxel_size = 0; }},
       {"static_map.radius", [](PerceptionParams& p) { p.static_map.radius = 0; }},
       {"static_map.forget_time", [](PerceptionParams& p) { p.static_map.forget_time = 0; }},
@@ -175,7 +194,11 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
       "dynamic_hold_travel: 0.5\ntrack_point_depth_fraction: 0.25\n"
       "reid_max_feature_distance: 0.3\nreid_gate: 1.5\nreid_time: 0.5\n"
       "position_update_without_velocity: false\n"
-      "kf: {q_diag: [1, 2, 3, 4, 5, 6]}\nstatic_map: {voxel_size: 0.1, enabled: false}\n");
+      "kf: {q_diag: [1, 2, 3, 4, 5, 6]}\nstatic_map: {voxel_size: 0.1, enabled: false}\n"
+      "shape: {velocity: true, max_points: 64, common_radius: 0.08}\n");
+  EXPECT_TRUE(p.shape.velocity);
+  EXPECT_EQ(p.shape.max_points, 64);
+  EXPECT_DOUBLE_EQ(p.shape.common_radius, 0.08);
   EXPECT_DOUBLE_EQ(p.d_m, 1.2);
   EXPECT_EQ(p.n_c, 7);
   EXPECT_FALSE(p.use_track_point);

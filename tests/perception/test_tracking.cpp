@@ -3,6 +3,7 @@
 // static map, bad input.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -52,6 +53,17 @@ Cloud receding_scene(double t) {
   const double xf = 3.0 + 1.0 * t;
   add_front_face(pts, xf, 0.8, 1.0, 0.3, 0.3, 0.05, 120, 120, 120, 0.5);
   add_side_face(pts, 0.5, xf, 0.2 + 2.0 * t, 1.0, 0.3, 0.05, 120, 120, 120);
+  return cloud_at(t, pts);
+}
+
+// A walker-like body crossing the view at 1 m/s, 4 m ahead: a torso face (z 0.9-1.7)
+// and, below it, a leg strip whose offset along the way swings by +-0.25 m once a
+// second, so the cluster's centroid (and the track point's bearing) swings with it.
+Cloud walker_scene(double t) {
+  std::vector<PointRGB> pts;
+  const double y = -0.5 + 1.0 * t;
+  add_front_face(pts, 4.0, y, 1.3, 0.2, 0.4, 0.05, 60, 110, 200);
+  add_front_face(pts, 4.05, y + 0.25 * std::sin(2 * M_PI * t), 0.45, 0.05, 0.4, 0.05, 60, 110, 200);
   return cloud_at(t, pts);
 }
 }  // namespace
@@ -161,6 +173,41 @@ TEST(PerceptionTrackPoint, RecedingObstacleVelocityWithTheProjectDefaults) {
   // face sideways (about 0.25 m/s here): the price of a steady bearing (README)
   EXPECT_LT(std::abs(tr.velocity_obs.y()), 0.35);
   EXPECT_GT(std::abs(tr.velocity_obs.y()), 0.1);
+}
+
+TEST(PerceptionShapeVelocity, ASwingingLegDoesNotSwingTheVelocity) {
+  // GIVEN the walker-like body crossing at 1 m/s with its leg swinging, a hovering
+  // camera, and the velocity observation from the shape registration or from the
+  // track point (the same samples, d_t apart)
+  double err_shape = 0, err_tp = 0;
+  for (const bool shape : {true, false}) {
+    PerceptionParams p;
+    p.static_map.enabled = false;
+    p.shape.velocity = shape;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    // WHEN observed for 1 s at 30 Hz
+    double sum = 0;
+    int n = 0;
+    for (int k = 0; k <= 30; ++k) {
+      per.process(walker_scene(k * kFrame), cam, intrinsics());
+      ASSERT_EQ(per.tracker().tracks().size(), 1u);
+      const Track& tr = per.tracker().tracks()[0];
+      if (k * kFrame < 0.25 || !tr.has_velocity_obs) continue;
+      sum += (tr.velocity_obs - Eigen::Vector3d(0, 1, 0)).norm();
+      ++n;
+    }
+    ASSERT_GT(n, 15);
+    (shape ? err_shape : err_tp) = sum / n;
+    EXPECT_EQ(per.tracker().counters().shape_observations > 0, shape);
+  }
+  // THEN while the leg moves more than common_radius (0.1 m) against the torso over
+  // d_t, the registration lays the torso on itself and its velocity is the body's;
+  // while it moves less, the leg is on the common surface and both follow it as the
+  // track point does: about 0.21 against 0.33 m/s here
+  EXPECT_LT(err_shape, 0.25);
+  EXPECT_LT(err_shape, 0.7 * err_tp);
+  std::printf("mean velocity error: shape %.3f m/s, track point %.3f m/s\n", err_shape, err_tp);
 }
 
 TEST(PerceptionClassification, StaticObstacleIsDroppedAfterScStaticClassifications) {

@@ -57,6 +57,15 @@ Validation PerceptionParams::validate() const {
       require_non_negative("occlusion_velocity_max_camera_speed", occlusion_velocity_max_camera_speed),
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
+      require_non_negative("shape.max_camera_speed", shape.max_camera_speed),
+      require_non_negative("shape.max_camera_rate", shape.max_camera_rate),
+      require_range("shape.max_points", shape.max_points, 8, 100000),
+      require_positive("shape.cell", shape.cell),
+      require_range("shape.inlier_start", shape.inlier_start, 1e-3, shape.cell),
+      require_range("shape.inlier_end", shape.inlier_end, 1e-3, shape.inlier_start),
+      require_range("shape.iterations", shape.iterations, 1, 100),
+      require_range("shape.min_inlier_share", shape.min_inlier_share, 0.0, 1.0),
+      require_range("shape.common_radius", shape.common_radius, 1e-3, shape.cell),
       require_range("track_point_window_quantile", track_point_window_quantile, 0.0, 0.45),
       require_range("max_count_change", max_count_change, 0.0, 1.0),
       require_non_negative("match_position_weight", match_position_weight),
@@ -173,6 +182,22 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("accel_horizontal", p.kf.accel_horizontal);
     c.get("accel_max_camera_speed", p.kf.accel_max_camera_speed);
     c.get("accel_max_camera_rate", p.kf.accel_max_camera_rate);
+    c.finish();
+  }
+  {
+    auto c = r.child("shape");
+    auto& m = p.shape;
+    c.get("velocity", m.velocity);
+    c.get("max_camera_speed", m.max_camera_speed);
+    c.get("max_camera_rate", m.max_camera_rate);
+    c.get("view_correction", m.view_correction);
+    c.get("max_points", m.max_points);
+    c.get("cell", m.cell);
+    c.get("inlier_start", m.inlier_start);
+    c.get("inlier_end", m.inlier_end);
+    c.get("iterations", m.iterations);
+    c.get("min_inlier_share", m.min_inlier_share);
+    c.get("common_radius", m.common_radius);
     c.finish();
   }
   {

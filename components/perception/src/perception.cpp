@@ -1,8 +1,10 @@
 #include "dynavoid/perception/perception.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace dynavoid::perception {
@@ -242,6 +244,18 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
     const std::uint32_t* idx = cluster_idx_.data() + cluster_start_[c];
     const std::size_t n = cluster_start_[c + 1] - cluster_start_[c];
     features_.compute(points_, cam_, overlap_, idx, n, camera_pose.translation(), clusters_[c]);
+    if (p_.shape.velocity && p_.use_track_point) {
+      // The tracker keeps it in its samples: a fresh vector per cluster and frame.
+      const auto cap = static_cast<std::size_t>(p_.shape.max_points);
+      const std::size_t stride = std::max<std::size_t>(1, (n + cap - 1) / cap);
+      auto shape = std::make_shared<std::vector<Eigen::Vector3f>>();
+      shape->reserve(n / stride + 1);
+      for (std::size_t k = 0; k < n; k += stride) {
+        const auto& q = points_[idx[k]];
+        shape->emplace_back(q.x, q.y, q.z);
+      }
+      clusters_[c].shape = std::move(shape);
+    }
     if (p_.edge_velocity)
       mark_hidden_edges(clusters_[c], intr, depth_, p_.static_map.depth_cell_px,
                         static_cast<float>(p_.edge_occluder_margin), p_.edge_occluders,

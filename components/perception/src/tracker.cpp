@@ -18,7 +18,7 @@ void Track::push(const TrackSample& s) {
   }
 }
 
-Tracker::Tracker(const PerceptionParams& p) : p_(p) {
+Tracker::Tracker(const PerceptionParams& p) : p_(p), registration_(p.shape) {
   for (int i = 0; i < 6; ++i) {
     q_(i, i) = p.kf.q_diag.size() == 6 ? p.kf.q_diag[i] : 0.0;
     r_(i, i) = p.kf.r_diag.size() == 6 ? p.kf.r_diag[i] : 1.0;
@@ -181,8 +181,9 @@ std::optional<AccelFit> fit_acceleration(const Track& tr, TimeS t, double window
 }
 
 TrackSample sample_of(TimeS t, const ClusterObservation& c) {
-  TrackSample s{t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray};
+  TrackSample s{t, c.track_point, c.overlap_mean, c.point_count, c.edge, c.edge_hidden, c.ray, {}, {}};
   s.edge_occluded = c.edge_occluded;
+  s.shape = c.shape;
   return s;
 }
 
@@ -277,15 +278,22 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         tr.border_obs = at_border(s.edge_hidden, s.edge_occluded) || at_border(c.edge_hidden, c.edge_occluded);
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
-        tr.velocity_obs = (now - then) / (t - s.t);
-        if (p_.use_track_point && p_.track_point_view_correction)
+        // shape.velocity: the surface seen at both ends laid on itself, from the track
+        // point's displacement on; that displacement where it fails.
+        std::optional<Eigen::Vector3d> shifted;
+        if (p_.use_track_point && p_.shape.velocity && s.shape && c.shape &&
+            camera_within(p_.shape.max_camera_speed, p_.shape.max_camera_rate))
+          shifted = registration_.translation(*s.shape, *c.shape, now - then);
+        tr.velocity_obs = (shifted ? *shifted : Eigen::Vector3d(now - then)) / (t - s.t);
+        if (shifted) ++counters_.shape_observations;
+        if ((!shifted || p_.shape.view_correction) && p_.use_track_point && p_.track_point_view_correction)
           // The track point lies on the visible front; the body's centre is about
           // silhouette_offset behind it along the ray. As the view turns (the obstacle
           // passes, the camera moves) the visible front slides round the body against
           // the turn: the displacement of a point that far behind on both rays (the
           // same offset at both ends) is the centre's.
           tr.velocity_obs += c.silhouette_offset * (c.ray - s.ray) / (t - s.t);
-        if (free_edge >= 0) {
+        if (free_edge >= 0 && !shifted) {
           // Across the view, the free edge moves with the obstacle; the track point's
           // bearing shifts as the hidden side uncovers or hides it.
           const Eigen::Vector3d v_edge = (c.edge[free_edge] - s.edge[free_edge]) / (t - s.t);

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -72,6 +73,9 @@ struct ClusterObservation {
   /// track_point_view_correction.
   Eigen::Vector3d ray = Eigen::Vector3d::UnitX();
   double silhouette_offset = 0;
+  /// The cluster's points (E), at most shape_max_points of them (shape_velocity);
+  /// null when off.
+  std::shared_ptr<const std::vector<Eigen::Vector3f>> shape;
 };
 
 /// Computes ClusterObservation from a cluster's points; reuses its scratch buffer.

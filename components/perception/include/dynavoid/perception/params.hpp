@@ -16,6 +16,31 @@ struct DbscanParams {
   int min_pts = 18;  ///< points within eps (the point itself included) to be a core point
 };
 
+/// Velocity from the cluster's shape (extension): the translation that lays the
+/// cluster's points of ~d_t ago on its current ones, found by ShapeRegistration (a
+/// translation-only ICP, then the centroids of the surface both views share).
+struct ShapeParams {
+  /// true: a velocity pair's observation is that translation over the pair's time;
+  /// the track point's displacement (with its view correction and edge velocity) is
+  /// kept where the registration fails. false: the track point's (the paper).
+  bool velocity = false;
+  /// m/s, only while the camera moves slower than this (from a moving camera the
+  /// surface seen changes faster than it moves); 0: always.
+  double max_camera_speed = 0.5;
+  double max_camera_rate = 0.3;  ///< rad/s, ... and turns slower than this; 0: always
+  /// true: the track point's view correction (track_point_view_correction) applies to
+  /// the registration's translation as well (the common surface's centroid lies on
+  /// the visible front as the track point does); false: the translation as it is.
+  bool view_correction = false;
+  int max_points = 256;          ///< points kept per cluster and frame (a stride subsample)
+  double cell = 0.15;            ///< m, neighbour-search cell = the widest pairing distance
+  double inlier_start = 0.15;    ///< m, pairing distance of the first round
+  double inlier_end = 0.1;       ///< m, ... shrinking geometrically to this in the last round
+  int iterations = 8;            ///< rounds at most (stops once a round moves < 1 mm)
+  double min_inlier_share = 0.5; ///< of the current points paired at the end, else no result
+  double common_radius = 0.1;    ///< m, a point with a partner this near is on the common surface
+};
+
 /// Kalman filter noise (eq. 3, 4). Diagonals, order [px py pz vx vy vz]; Q is per
 /// filter step (the paper's constant "error matrix"), R per observation.
 struct KalmanParams {
@@ -241,6 +266,7 @@ struct PerceptionParams {
   double min_overlap_fraction = 0.5;  ///< cluster share inside the FOV overlap to be analysed
   int max_tracks = 128;         ///< bound on live tracks (clusters beyond are reported untracked)
   KalmanParams kf;
+  ShapeParams shape;
   FeatureParams feature;
   StaticMapParams static_map;
 

@@ -5,12 +5,14 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dynavoid/common/types.hpp"
 #include "dynavoid/perception/cluster_features.hpp"
 #include "dynavoid/perception/kalman.hpp"
 #include "dynavoid/perception/params.hpp"
+#include "dynavoid/perception/shape_registration.hpp"
 
 namespace dynavoid::perception {
 
@@ -24,6 +26,7 @@ struct TrackSample {
   std::array<bool, 2> edge_hidden{true, true};
   Eigen::Vector3d ray = Eigen::Vector3d::UnitX();  ///< viewing ray of the track point
   std::array<bool, 2> edge_occluded{false, false};  ///< a nearer surface beyond the edge (occlusion_velocity)
+  std::shared_ptr<const std::vector<Eigen::Vector3f>> shape;  ///< the cluster's points (shape.velocity)
 };
 
 struct Track {
@@ -85,6 +88,7 @@ struct TrackerCounters {
   std::uint64_t reidentified = 0;       ///< clusters that continued a lost dynamic track
   std::uint64_t duplicates_taken_over = 0;  ///< new tracks replaced by the dynamic track they split from (reid_duplicate_color_distance)
   std::uint64_t edge_observations = 0;  ///< velocity observations across the view from a free edge
+  std::uint64_t shape_observations = 0;  ///< velocity observations from the shape registration (shape.velocity)
   std::uint64_t occlusion_observations = 0;  ///< of them, pairs the count guard rejected (occlusion_velocity)
 };
 
@@ -192,6 +196,7 @@ class Tracker {
   std::vector<std::uint32_t> match_id_;
   std::vector<int> to_map_;
   std::vector<Obstacle> retired_;
+  ShapeRegistration registration_;  // shape.velocity
   std::vector<Track> lost_;                 // deleted dynamic tracks, last_matched = loss time
   std::uint32_t next_id_ = 1;
   TrackerCounters counters_;
