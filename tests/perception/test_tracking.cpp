@@ -210,6 +210,23 @@ TEST(PerceptionShapeVelocity, ASwingingLegDoesNotSwingTheVelocity) {
   std::printf("mean velocity error: shape %.3f m/s, track point %.3f m/s\n", err_shape, err_tp);
 }
 
+TEST(PerceptionShapeVelocity, OffWhileTheCameraMovesFasterThanItsGate) {
+  // GIVEN shape.velocity with its default camera gate (0.5 m/s), the walker-like body
+  for (const double cam_speed : {0.0, 1.0}) {
+    PerceptionParams p;
+    p.static_map.enabled = false;
+    p.shape.velocity = true;
+    Perception per(p);
+    // WHEN the camera hovers / flies towards it at 1 m/s for 1 s
+    for (int k = 0; k <= 30; ++k)
+      per.process(walker_scene(k * kFrame), camera_pose({cam_speed * k * kFrame, 0, 1}), intrinsics());
+    ASSERT_EQ(per.tracker().tracks().size(), 1u);
+    // THEN the registration gives the velocity observations only from the hovering one
+    EXPECT_EQ(per.tracker().counters().shape_observations > 0, cam_speed == 0.0) << cam_speed;
+    EXPECT_TRUE(per.tracker().tracks()[0].has_velocity_obs);
+  }
+}
+
 TEST(PerceptionClassification, StaticObstacleIsDroppedAfterScStaticClassifications) {
   // GIVEN a static 0.6 x 0.6 face 4 m ahead, frames at 30 Hz, map on, velocity
   // observations over the paper's d_t window from the start (no early_velocity)
