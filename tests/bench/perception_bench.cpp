@@ -3,6 +3,8 @@
 //   BM_PerceptionFrame/<map>: one Perception::process() call on a hover scene with
 //     3 moving and 4 static obstacles (~3,800 points), frames at 30 Hz; counters
 //     give the per-frame p50/p99 inside the run and the mean of every stage.
+//   BM_PerceptionFrameShape/<max_points>: the same with shape.velocity on (off by
+//     default), to be read against BM_PerceptionFrame/map:1 of the same run.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -96,7 +98,7 @@ void BM_Dbscan5k(benchmark::State& state) {
 }
 BENCHMARK(BM_Dbscan5k)->Unit(benchmark::kMicrosecond)->ComputeStatistics("p99", p99_of);
 
-void BM_PerceptionFrame(benchmark::State& state) {
+void run_frames(benchmark::State& state, const PerceptionParams& p) {
   std::mt19937 rng(7);
   std::vector<Cloud> frames(kFrames);
   std::size_t total_points = 0;
@@ -104,8 +106,6 @@ void BM_PerceptionFrame(benchmark::State& state) {
     frames[k].points = hover_scene(k, rng);
     total_points += frames[k].points.size();
   }
-  PerceptionParams p;
-  p.static_map.enabled = state.range(0) != 0;
   Perception per(p);
   const Intrinsics intr = d435();
   long k = 0;
@@ -143,7 +143,31 @@ void BM_PerceptionFrame(benchmark::State& state) {
   state.counters["matching_ms"] = sum.matching_ms / n;
   state.counters["kf_ms"] = sum.kf_ms / n;
   state.counters["map_ms"] = sum.map_ms / n;
+  state.counters["shape_obs"] = static_cast<double>(per.tracker().counters().shape_observations);
 }
+
+void BM_PerceptionFrame(benchmark::State& state) {
+  PerceptionParams p;
+  p.static_map.enabled = state.range(0) != 0;
+  run_frames(state, p);
+}
+
+// The same frames with shape.velocity (and its view correction) on, at
+// shape.max_points points a cluster: its cost against BM_PerceptionFrame/map:1.
+void BM_PerceptionFrameShape(benchmark::State& state) {
+  PerceptionParams p;
+  p.shape.velocity = true;
+  p.shape.view_correction = true;
+  p.shape.max_points = static_cast<int>(state.range(0));
+  run_frames(state, p);
+}
+BENCHMARK(BM_PerceptionFrameShape)
+    ->ArgName("max_points")
+    ->Arg(256)
+    ->Arg(64)
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("p99", p99_of);
+
 BENCHMARK(BM_PerceptionFrame)
     ->ArgName("map")
     ->Arg(1)
