@@ -135,6 +135,14 @@ TEST(ShapeRegistration, NoResultWithoutACommonSurface) {
   const auto z = reg.translation(a, a, Eigen::Vector3d(0.03, 0.0, 0.0));
   ASSERT_TRUE(z.has_value());
   EXPECT_LT(z->norm(), 1e-3);
+  // non-finite points in either view are skipped; a view of nothing else gives nothing
+  Points an = a;
+  an.emplace_back(NAN, 0.0f, 0.0f);
+  an.emplace_back(0.0f, INFINITY, 0.0f);
+  const auto zn = reg.translation(an, an, Eigen::Vector3d(0.03, 0.0, 0.0));
+  ASSERT_TRUE(zn.has_value());
+  EXPECT_LT(zn->norm(), 1e-3);
+  EXPECT_FALSE(reg.translation(Points{Eigen::Vector3f(NAN, 0, 0)}, a, Eigen::Vector3d::Zero()).has_value());
 }
 
 TEST(ShapeRegistration, AWideClusterGetsCoarserCellsNotAHugeGrid) {

@@ -13,11 +13,15 @@ std::optional<Eigen::Vector3d> ShapeRegistration::translation(
   if (from.empty() || to.empty() || !guess.allFinite() || !(p_.cell > 0)) return std::nullopt;
   // Grid over `from`'s box, one cell of margin; a bound on its size (a wide cluster
   // gets coarser cells, never a huge table).
-  Eigen::Vector3f lo = from[0], hi = from[0];
-  for (const auto& q : from) {
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
+  // Non-finite points (never from Perception, which drops them first) are skipped.
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+  Eigen::Vector3f hi = -lo;
+  for (const auto& q : from)
+    if (q.allFinite()) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  if (!(lo.array() <= hi.array()).all()) return std::nullopt;
   float cell = static_cast<float>(p_.cell);
   constexpr double kMaxCells = 1 << 16;
   const auto cells_for = [&](float c) {
@@ -30,6 +34,7 @@ std::optional<Eigen::Vector3d> ShapeRegistration::translation(
   const std::size_t n_cells = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();
   const float inv = 1.0f / cell;
   const auto cell_of = [&](const Eigen::Vector3f& q, Eigen::Vector3i& c) {
+    if (!q.allFinite()) return false;
     c = ((q - origin_) * inv).array().floor().cast<int>();
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   };

@@ -295,7 +295,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           tr.velocity_obs += c.silhouette_offset * (c.ray - s.ray) / (t - s.t);
         if (free_edge >= 0 && !shifted) {
           // Across the view, the free edge moves with the obstacle; the track point's
-          // bearing shifts as the hidden side uncovers or hides it.
+          // bearing shifts as the hidden side uncovers or hides it. (The registration
+          // leaves the uncovered part out itself: the edge on top of it was no better,
+          // perception README, shape velocity.)
           const Eigen::Vector3d v_edge = (c.edge[free_edge] - s.edge[free_edge]) / (t - s.t);
           tr.velocity_obs += across * across.dot(v_edge - tr.velocity_obs);
           ++counters_.edge_observations;

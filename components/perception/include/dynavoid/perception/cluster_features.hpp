@@ -73,7 +73,7 @@ struct ClusterObservation {
   /// track_point_view_correction.
   Eigen::Vector3d ray = Eigen::Vector3d::UnitX();
   double silhouette_offset = 0;
-  /// The cluster's points (E), at most shape_max_points of them (shape_velocity);
+  /// The cluster's points (E), at most shape.max_points of them (shape.velocity);
   /// null when off.
   std::shared_ptr<const std::vector<Eigen::Vector3f>> shape;
 };

@@ -1,4 +1,4 @@
-// Translation between two views of one obstacle's surface (shape_velocity): a
+// Translation between two views of one obstacle's surface (shape.velocity): a
 // trimmed point-to-point ICP that solves for a translation only. Plain data in,
 // data out; its scratch buffers are reused from call to call.
 #pragma once
@@ -12,7 +12,6 @@
 #include "dynavoid/perception/params.hpp"
 
 namespace dynavoid::perception {
-
 
 /// Finds d so that `from` moved by d lies on `to`, starting at `guess`: each round
 /// pairs every point of `to` with its nearest point of `from` + d within the round's
