@@ -102,7 +102,7 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
 shape:                    # velocity from the cluster's shape (extension): the translation laying its points of d_t ago
                           # on the current ones (translation-only ICP, then the centroids of the surface both share)
   velocity: false         # true: that translation is a velocity pair's observation (the track point's where it fails);
-                          # hover replay vel_err 0.215 -> 0.203 m/s, but crossing-20 pipeline flights worse (README)
+                          # hover replay vel_err 0.215 -> 0.203 m/s, but no fewer collisions in crossing-20 flights (README)
   max_camera_speed: 0.5   # m/s, only while the camera is slower; 0: always
   max_camera_rate: 0.3    # rad/s, ... and turns slower; 0: always
   view_correction: false  # true: the track point's view correction applies to the translation too

@@ -22,8 +22,9 @@ namespace dynavoid::perception {
 /// voxel centroid's nearest partner is a whole number of voxels away), so the result
 /// is the difference of the centroids of that common surface: the points of `to`
 /// with a partner within common_radius, against the points of `from` that are such
-/// partners. For a convex body the surfaces seen at both ends are parts of one
-/// surface, and no view correction applies (as it does to the track point).
+/// partners. As the view turns, the visible front slides round a rounded body, as
+/// the track point does; the tracker adds the track point's view correction to
+/// the result with shape.view_correction.
 class ShapeRegistration {
  public:
   explicit ShapeRegistration(const ShapeParams& p = {}) : p_(p) {}
