@@ -93,6 +93,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.position_update_without_velocity = false;
   p.track_point_depth_fraction = 0;
   p.kf.accel_input = false;
+  p.kf.coast_brake = false;
   p.size_hold_time = 0;
   p.edge_velocity = false;
   p.track_point_view_correction = false;

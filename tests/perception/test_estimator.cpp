@@ -700,6 +700,51 @@ TEST(PerceptionEstimator, AccelerationInputIsOffWhileTheCameraTurns) {
   EXPECT_NEAR(slow.accel_y_mid, -3.0, 1.0);
 }
 
+namespace {
+// The turn with the face hidden from hide_from on (nothing in its place; a static
+// face elsewhere keeps the cloud from being empty), to hide_to: the dynamic track's
+// filter velocity along y then (NaN when there is none). From hide_from on the
+// camera backs away along -x at camera_speed.
+double hidden_turn_vy(bool brake, double hide_from, double hide_to, double camera_speed = 0.0) {
+  PerceptionParams p = paper();
+  p.kf.accel_input = true;
+  p.kf.coast_brake = brake;
+  Perception per(p);
+  for (int k = 0; k * kFrame <= hide_to + 1e-9; ++k) {
+    const double t = k * kFrame;
+    std::vector<PointRGB> pts;
+    if (t < hide_from) add_front_face(pts, 4.0, turning_y(t), 1.0, 0.25, 0.25, 0.05, 200, 200, 40);
+    add_front_face(pts, 5.0, 3.0, 1.0, 0.25, 0.25, 0.05, 90, 90, 90);
+    const double x = -camera_speed * std::max(0.0, t - hide_from);
+    per.process(cloud_at(t, pts), camera_pose({x, 0, 1}), intrinsics());
+  }
+  double vy = std::nan("");
+  for (const auto& tr : per.tracker().tracks())
+    if (tr.cls == ObstacleClass::kDynamic) vy = tr.kf.velocity().y();
+  return vy;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, CoastBrakeStopsAMoverThatSlowedOutOfSight) {
+  // GIVEN the face decelerating at 3 m/s^2 and hidden from t = 1.0 s (v = 0.8 m/s;
+  // rest at 1.27 s), the track coasting to t = 1.6 s
+  const double off = hidden_turn_vy(false, 1.0, 1.6);
+  const double on = hidden_turn_vy(true, 1.0, 1.6);
+  ASSERT_FALSE(std::isnan(off));
+  ASSERT_FALSE(std::isnan(on));
+  // THEN without the brake the filter runs on at its speed when last seen (a = 0,
+  // paper 3.1); with it, it brakes to rest along its last deceleration, not beyond
+  EXPECT_GT(off, 0.6);
+  EXPECT_NEAR(on, 0.0, 0.05);
+  // AND a track hidden before its deceleration showed keeps its speed either way
+  const double cruise_on = hidden_turn_vy(true, 0.55, 1.1);
+  EXPECT_NEAR(cruise_on, hidden_turn_vy(false, 0.55, 1.1), 1e-9);
+  EXPECT_GT(cruise_on, 1.5);
+  // AND, as the fit itself, the brake holds only while the camera is slow: from one
+  // backing away at 1 m/s (above kf.accel_max_camera_speed) the filter runs on
+  EXPECT_NEAR(hidden_turn_vy(true, 1.0, 1.6, 1.0), hidden_turn_vy(false, 1.0, 1.6, 1.0), 1e-9);
+}
+
 TEST(PerceptionEstimator, AccelerationInputStaysHorizontalUnderAVerticalBob) {
   // GIVEN the turn with the face bobbing +-4 cm at 2 Hz (a gait's vertical jitter),
   // the fit's way travelled taken in 3-D or in the horizontal plane (the default)

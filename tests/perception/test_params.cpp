@@ -88,6 +88,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.accel_horizontal, d.kf.accel_horizontal);
   EXPECT_EQ(p.kf.accel_max_camera_speed, d.kf.accel_max_camera_speed);
   EXPECT_EQ(p.kf.accel_max_camera_rate, d.kf.accel_max_camera_rate);
+  EXPECT_EQ(p.kf.coast_brake, d.kf.coast_brake);
   EXPECT_EQ(p.shape.velocity, d.shape.velocity);
   EXPECT_EQ(p.shape.max_camera_speed, d.shape.max_camera_speed);
   EXPECT_EQ(p.shape.max_camera_rate, d.shape.max_camera_rate);

@@ -182,6 +182,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("accel_horizontal", p.kf.accel_horizontal);
     c.get("accel_max_camera_speed", p.kf.accel_max_camera_speed);
     c.get("accel_max_camera_rate", p.kf.accel_max_camera_rate);
+    c.get("coast_brake", p.kf.coast_brake);
     c.finish();
   }
   {

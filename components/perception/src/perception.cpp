@@ -274,10 +274,8 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   timings_.features_ms = ms_since(t0);
 
   // --- Tracking: predict (eq. 2-3), match, observe / classify / update (eq. 4-7).
-  tracker_.predict(t);
-  double kf_ms = ms_since(t0);
-  tracker_.associate(clusters_);
-  timings_.matching_ms = ms_since(t0);
+  // The camera's motion since the previous frame (the gates of the count guard, the
+  // acceleration input and the coast brake).
   if (views_size_ > 0) {  // the newest kept view is the previous frame's
     const StampedView& last = views_[(views_head_ + views_size_ - 1) % kViews];
     const Pose& before = last.view.camera_to_world;
@@ -288,6 +286,10 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   } else {
     tracker_.set_camera_motion(0.0, 0.0);
   }
+  tracker_.predict(t);
+  double kf_ms = ms_since(t0);
+  tracker_.associate(clusters_);
+  timings_.matching_ms = ms_since(t0);
   tracker_.update(t, clusters_);
   // A coasting track is a ghost when the camera sees through where it should be:
   // in view, and the nearest return in its depth-image cell (or none) lies more

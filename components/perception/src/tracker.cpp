@@ -27,6 +27,24 @@ Tracker::Tracker(const PerceptionParams& p) : p_(p), registration_(p.shape) {
   tracks_.reserve(static_cast<std::size_t>(p.max_tracks));
 }
 
+Eigen::Vector3d Tracker::control_input(Track& tr, double dt) const {
+  if (!tr.accel.isZero() || !p_.kf.coast_brake || tr.brake.isZero() ||
+      tr.cls != ObstacleClass::kDynamic)
+    return tr.accel;
+  // No fit this frame (kf.coast_brake): brake on at the last opposing deceleration's
+  // rate, against the filter's velocity (the fit's way and the velocity differ by a
+  // few degrees), down to rest and not through it.
+  const Eigen::Vector3d v = tr.kf.velocity();
+  const double speed = v.norm();
+  // As the fit itself, only while the camera is slow and turns slowly.
+  if (speed < 1e-6 || tr.brake.dot(v) >= 0 ||
+      !camera_within(p_.kf.accel_max_camera_speed, p_.kf.accel_max_camera_rate)) {
+    tr.brake.setZero();
+    return tr.accel;
+  }
+  return -v / speed * std::min(tr.brake.norm(), speed / dt);
+}
+
 void Tracker::predict(TimeS t) {
   const auto before = tracks_.size();
   std::erase_if(tracks_, [&](const Track& tr) {
@@ -38,7 +56,7 @@ void Tracker::predict(TimeS t) {
   counters_.deleted_unmatched += before - tracks_.size();
   for (auto& tr : tracks_) {
     const double dt = t - tr.t_filter;
-    if (dt > 0) tr.kf.predict(dt, q_, tr.accel);  // eq. 2, 3
+    if (dt > 0) tr.kf.predict(dt, q_, control_input(tr, dt));  // eq. 2, 3
     tr.accel.setZero();  // refitted at each velocity observation, else a = 0
     tr.t_filter = std::max(tr.t_filter, t);
     tr.cluster = -1;
@@ -333,6 +351,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           tr.velocity_obs += 0.5 * obs_age * tr.accel;
         }
       }
+      // kf.coast_brake: a velocity observation renews the brake or drops it.
+      if (tr.has_velocity_obs)
+        tr.brake = tr.accel.dot(tr.velocity_obs) < 0 ? tr.accel : Eigen::Vector3d::Zero();
     }
     bool to_map = false;
     if (tr.has_velocity_obs) {

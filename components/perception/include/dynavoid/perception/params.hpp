@@ -83,6 +83,14 @@ struct KalmanParams {
   /// rad/s, ... and turns slower than this: a turning camera slides the track points
   /// over their surfaces as well (a vehicle turning round at a waypoint). 0: always.
   double accel_max_camera_rate = 0.3;
+  /// A dynamic track whose last acceleration estimate opposed its velocity keeps
+  /// braking at that rate, against its filter velocity, while no velocity observation
+  /// comes (coasting, or pairs voided by the count guard), down to rest and not
+  /// beyond (extension): a mover slowing as it goes behind an occluder is not run on
+  /// at its speed of then. Dropped at a velocity observation without a fit, and
+  /// while the camera is faster than accel_max_camera_speed or turns faster than
+  /// accel_max_camera_rate (as the fit). false: a = 0 without a fit (paper 3.1).
+  bool coast_brake = true;
 };
 
 /// Normalisation of the feature vector (eq. 1) to 0-1; every element is clipped.

@@ -48,6 +48,10 @@ struct Track {
   bool border_obs = false;                   ///< ... from a pair clipped by the image border at either end
   /// Eq. 2's a_{t-1} for the next prediction (kf.accel_input), zero when unknown.
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  /// kf.coast_brake: the last fitted acceleration, when it opposed the observed
+  /// velocity (else zero); its magnitude brakes the filter while no fit follows,
+  /// down to rest.
+  Eigen::Vector3d brake = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
   // Last observation, relative to the reported position (for coasting output).
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< reported position
@@ -179,6 +183,10 @@ class Tracker {
     int cluster;
   };
   Obstacle make_obstacle(const Track& tr) const;
+  /// Eq. 2's a for tr's next prediction over dt: its fitted acceleration, else its
+  /// brake against the filter's velocity (kf.coast_brake, while the camera is slow),
+  /// dropped once the filter is at rest or the camera is not slow.
+  Eigen::Vector3d control_input(Track& tr, double dt) const;
   /// Keeps a deleted dynamic track for re-identification (reid_max_feature_distance).
   void remember_lost(const Track& tr);
   /// Re-identification of unmatched cluster k: continues a coasting dynamic track or
