@@ -99,8 +99,9 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
                           # range and view, read as acceleration: crossing-20 at 2 m/s 0.32 against 0.26 m/s); 0: always
   accel_max_camera_rate: 0.3   # rad/s, ... and turns slower (a turning camera slides the track points over their
                           # surfaces too: crossing-20 pipeline, seeds 141-260, 1.52 against 1.73 collisions a world); 0: always
-  coast_brake: true       # a dynamic track last seen decelerating keeps braking, to rest and no further, while its velocity
-                          # goes unobserved (behind an occluder); false: it runs on at its last speed (paper 3.1)
+  coast_brake: false      # true: a dynamic track last seen decelerating keeps braking, to rest and no further, while no
+                          # velocity fit comes (behind an occluder) (extension); hover replay vel_err 0.215 -> 0.210, but
+                          # crossing-20 pipeline +0.07 +- 0.04 collisions a world (360 worlds); false: its last speed (paper 3.1)
 shape:                    # velocity from the cluster's shape (extension): the translation laying its points of d_t ago
                           # on the current ones (translation-only ICP, then the centroids of the surface both share)
   velocity: false         # true: that translation is a velocity pair's observation (the track point's where it fails);
