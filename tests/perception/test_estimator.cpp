@@ -733,7 +733,7 @@ TEST(PerceptionEstimator, CoastBrakeStopsAMoverThatSlowedOutOfSight) {
   ASSERT_FALSE(std::isnan(off));
   ASSERT_FALSE(std::isnan(on));
   // THEN without the brake the filter runs on at its speed when last seen (a = 0,
-  // paper 3.1); with it, it brakes to rest along its last deceleration, not beyond
+  // paper 3.1); with it, it brakes at its last deceleration's rate to rest, not beyond
   EXPECT_GT(off, 0.6);
   EXPECT_NEAR(on, 0.0, 0.05);
   // AND a track hidden before its deceleration showed keeps its speed either way

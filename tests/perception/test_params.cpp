@@ -195,7 +195,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
       "dynamic_hold_travel: 0.5\ntrack_point_depth_fraction: 0.25\n"
       "reid_max_feature_distance: 0.3\nreid_gate: 1.5\nreid_time: 0.5\n"
       "position_update_without_velocity: false\n"
-      "kf: {q_diag: [1, 2, 3, 4, 5, 6]}\nstatic_map: {voxel_size: 0.1, enabled: false}\n"
+      "kf: {q_diag: [1, 2, 3, 4, 5, 6], coast_brake: true}\nstatic_map: {voxel_size: 0.1, enabled: false}\n"
       "shape: {velocity: true, max_points: 64, common_radius: 0.08}\n");
   EXPECT_TRUE(p.shape.velocity);
   EXPECT_EQ(p.shape.max_points, 64);
@@ -206,6 +206,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
   EXPECT_DOUBLE_EQ(p.dbscan.eps, 0.25);
   EXPECT_EQ(p.dbscan.min_pts, 10);
   EXPECT_DOUBLE_EQ(p.kf.q_diag[5], 6.0);
+  EXPECT_TRUE(p.kf.coast_brake);
   EXPECT_DOUBLE_EQ(p.static_map.voxel_size, 0.1);
   EXPECT_FALSE(p.static_map.enabled);
   EXPECT_DOUBLE_EQ(p.dynamic_hold_travel, 0.5);

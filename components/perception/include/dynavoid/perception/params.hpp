@@ -90,7 +90,7 @@ struct KalmanParams {
   /// at its speed of then. Dropped at a velocity observation without a fit, and
   /// while the camera is faster than accel_max_camera_speed or turns faster than
   /// accel_max_camera_rate (as the fit). false (the default): a = 0 without a fit
-  /// (paper 3.1). Off: the hover replay gains 0.005 m/s, crossing-20 flights lose
+  /// (paper 3.1). On, the hover replay gains 0.005 m/s and crossing-20 flights lose
   /// (+0.07 +- 0.04 collisions a world over 360 worlds, perception README).
   bool coast_brake = false;
 };
