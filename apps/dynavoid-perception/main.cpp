@@ -35,6 +35,7 @@ constexpr NamedCount kTrackerCounts[] = {
     {"duplicates_taken_over", &perception::TrackerCounters::duplicates_taken_over},
     {"count_change_rejected", &perception::TrackerCounters::count_change_rejected},
     {"maneuvers", &perception::TrackerCounters::maneuvers},
+    {"velocity_speed_rejected", &perception::TrackerCounters::speed_rejected},
 };
 }  // namespace
 

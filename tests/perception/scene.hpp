@@ -94,6 +94,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.track_point_depth_fraction = 0;
   p.kf.accel_input = false;
   p.kf.coast_brake = false;
+  p.max_observed_speed = 0.0;
   p.size_hold_time = 0;
   p.edge_velocity = false;
   p.track_point_view_correction = false;

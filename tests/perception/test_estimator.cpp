@@ -1108,3 +1108,51 @@ TEST(PerceptionEstimator, TrackPointWindowFromQuantilesIgnoresALimbAtTheEdge) {
   EXPECT_GT(spread[0], 0.01);
   EXPECT_LT(spread[1], 0.25 * spread[0]);
 }
+
+namespace {
+struct SpeedLimitResult {
+  double max_speed = 0;  ///< largest filter speed of the track over the run
+  double final_speed = 0;
+  std::uint64_t rejected = 0;
+};
+
+// A face crossing at `speed` m/s; from frame 20 on its cluster lies `step` m further
+// along (the visible part jumped: a merge, a swap), and stays there.
+SpeedLimitResult run_speed_limit(double speed, double step, double limit) {
+  PerceptionParams p = paper();
+  p.max_observed_speed = limit;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  SpeedLimitResult r;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = k * kFrame;
+    per.process(face_at(t, -1.5 + speed * t + (k >= 20 ? step : 0.0)), cam, intrinsics());
+    for (const auto& tr : per.tracker().tracks()) {
+      r.max_speed = std::max(r.max_speed, tr.kf.velocity().norm());
+      r.final_speed = tr.kf.velocity().norm();
+    }
+  }
+  r.rejected = per.tracker().counters().speed_rejected;
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, MaxObservedSpeedDropsAJumpAndKeepsAFastMover) {
+  // GIVEN a face crossing at 1.5 m/s whose cluster jumps 0.8 m along its way and
+  // stays there: the pairs spanning the jump read 1.5 + 0.8 / 0.2 = 5.5 m/s
+  const SpeedLimitResult off = run_speed_limit(1.5, 0.8, 0.0);
+  const SpeedLimitResult on = run_speed_limit(1.5, 0.8, 5.0);
+  // THEN without a limit the filter takes the jump for speed; with 5 m/s those pairs
+  // are dropped and the filter keeps the face's speed
+  EXPECT_GT(off.max_speed, 3.5);
+  EXPECT_EQ(off.rejected, 0u);
+  EXPECT_GE(on.rejected, 5u);
+  EXPECT_LT(on.max_speed, 2.2);
+  EXPECT_NEAR(on.final_speed, 1.5, 0.3);
+  // AND a face truly crossing at 4.5 m/s, under the limit, is followed as before
+  const SpeedLimitResult fast = run_speed_limit(4.5, 0.0, 5.0);
+  EXPECT_EQ(fast.rejected, 0u);
+  EXPECT_NEAR(fast.final_speed, 4.5, 0.3);
+  std::printf("filter speed max: no limit %.2f, limit 5 m/s %.2f (%llu dropped); 4.5 m/s face %.2f\n",
+              off.max_speed, on.max_speed, static_cast<unsigned long long>(on.rejected), fast.final_speed);
+}

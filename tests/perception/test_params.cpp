@@ -89,6 +89,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.accel_max_camera_speed, d.kf.accel_max_camera_speed);
   EXPECT_EQ(p.kf.accel_max_camera_rate, d.kf.accel_max_camera_rate);
   EXPECT_EQ(p.kf.coast_brake, d.kf.coast_brake);
+  EXPECT_EQ(p.max_observed_speed, d.max_observed_speed);
   EXPECT_EQ(p.shape.velocity, d.shape.velocity);
   EXPECT_EQ(p.shape.max_camera_speed, d.shape.max_camera_speed);
   EXPECT_EQ(p.shape.max_camera_rate, d.shape.max_camera_rate);
@@ -195,6 +196,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
       "dynamic_hold_travel: 0.5\ntrack_point_depth_fraction: 0.25\n"
       "reid_max_feature_distance: 0.3\nreid_gate: 1.5\nreid_time: 0.5\n"
       "position_update_without_velocity: false\n"
+      "max_observed_speed: 6.5\n"
       "kf: {q_diag: [1, 2, 3, 4, 5, 6], coast_brake: true}\nstatic_map: {voxel_size: 0.1, enabled: false}\n"
       "shape: {velocity: true, max_points: 64, common_radius: 0.08}\n");
   EXPECT_TRUE(p.shape.velocity);
@@ -207,6 +209,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
   EXPECT_EQ(p.dbscan.min_pts, 10);
   EXPECT_DOUBLE_EQ(p.kf.q_diag[5], 6.0);
   EXPECT_TRUE(p.kf.coast_brake);
+  EXPECT_DOUBLE_EQ(p.max_observed_speed, 6.5);
   EXPECT_DOUBLE_EQ(p.static_map.voxel_size, 0.1);
   EXPECT_FALSE(p.static_map.enabled);
   EXPECT_DOUBLE_EQ(p.dynamic_hold_travel, 0.5);

@@ -55,6 +55,7 @@ Validation PerceptionParams::validate() const {
       require_positive("reid_time", reid_time),
       require_positive("occlusion_velocity_noise", occlusion_velocity_noise),
       require_non_negative("occlusion_velocity_max_camera_speed", occlusion_velocity_max_camera_speed),
+      require_non_negative("max_observed_speed", max_observed_speed),
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_non_negative("shape.max_camera_speed", shape.max_camera_speed),
@@ -154,6 +155,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("edge_occluder_margin", p.edge_occluder_margin);
   r.get("occlusion_velocity", p.occlusion_velocity);
   r.get("occlusion_velocity_noise", p.occlusion_velocity_noise);
+  r.get("max_observed_speed", p.max_observed_speed);
   r.get("occlusion_velocity_max_camera_speed", p.occlusion_velocity_max_camera_speed);
   r.get("count_guard_max_camera_speed", p.count_guard_max_camera_speed);
   r.get("count_guard_max_camera_rate", p.count_guard_max_camera_rate);

@@ -320,8 +320,15 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           tr.velocity_obs += across * across.dot(v_edge - tr.velocity_obs);
           ++counters_.edge_observations;
         }
-        tr.has_velocity_obs = true;
-        obs_age = t - s.t;
+        if (p_.max_observed_speed > 0 && tr.velocity_obs.norm() > p_.max_observed_speed) {
+          // Faster than anything tracked moves: a merge, a swap or a jump of the visible
+          // part, not a displacement. The position is still observed.
+          ++counters_.speed_rejected;
+          tr.occlusion_obs = false;
+        } else {
+          tr.has_velocity_obs = true;
+          obs_age = t - s.t;
+        }
       }
       tr.push(sample_of(t, c));
       // From a moving or turning camera the track point's surface offset changes with

@@ -243,6 +243,10 @@ struct PerceptionParams {
   /// m/s, occlusion pairs only while the camera is slower than this (the count guard
   /// itself holds below count_guard_max_camera_speed).
   double occlusion_velocity_max_camera_speed = 0.1;
+  /// m/s, a velocity observation faster than this is dropped (the pair was a merge, an
+  /// identity swap or a jump of the visible part; the position is still observed);
+  /// 0 = no limit (the paper).
+  double max_observed_speed = 0.0;
   /// The count guard applies only while the camera moves slower than this (m/s):
   /// from a moving camera a cluster's size changes with range, view and FOV clipping,
   /// so a size change no longer tells a merge from a motion. 0 = always.

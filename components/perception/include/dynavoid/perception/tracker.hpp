@@ -94,6 +94,7 @@ struct TrackerCounters {
   std::uint64_t edge_observations = 0;  ///< velocity observations across the view from a free edge
   std::uint64_t shape_observations = 0;  ///< velocity observations from the shape registration (shape.velocity)
   std::uint64_t occlusion_observations = 0;  ///< of them, pairs the count guard rejected (occlusion_velocity)
+  std::uint64_t speed_rejected = 0;  ///< velocity observations faster than max_observed_speed, dropped
 };
 
 class Tracker {
