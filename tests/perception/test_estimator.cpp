@@ -1114,30 +1114,37 @@ struct SpeedLimitResult {
   double max_speed = 0;  ///< largest filter speed of the track over the run
   double final_speed = 0;
   std::uint64_t rejected = 0;
+  std::uint64_t created = 0;
 };
 
-// A face crossing at `speed` m/s; from frame 20 on its cluster lies `step` m further
+// A face crossing at `speed` m/s for 1 s; from frame 20 on its cluster lies `step` m further
 // along (the visible part jumped: a merge, a swap), and stays there.
 SpeedLimitResult run_speed_limit(double speed, double step, double limit) {
   PerceptionParams p = paper();
+  // The paper's track moves only with a velocity observation, the first d_t after
+  // birth: faster than d_m / d_t (4.5 m/s) it is lost before that. Gated at its last
+  // observation too and kept on its cluster (the defaults) it is not.
+  p.gate_last_observation = true;
+  p.position_update_without_velocity = true;
   p.max_observed_speed = limit;
   Perception per(p);
   const Pose cam = camera_pose({0, 0, 1});
   SpeedLimitResult r;
-  for (int k = 0; k <= 40; ++k) {
+  for (int k = 0; k <= 30; ++k) {  // 1 s, centred in front of the camera
     const double t = k * kFrame;
-    per.process(face_at(t, -1.5 + speed * t + (k >= 20 ? step : 0.0)), cam, intrinsics());
+    per.process(face_at(t, speed * (t - 0.5) + (k >= 20 ? step : 0.0)), cam, intrinsics());
     for (const auto& tr : per.tracker().tracks()) {
       r.max_speed = std::max(r.max_speed, tr.kf.velocity().norm());
       r.final_speed = tr.kf.velocity().norm();
     }
   }
   r.rejected = per.tracker().counters().speed_rejected;
+  r.created = per.tracker().counters().created;
   return r;
 }
 }  // namespace
 
-TEST(PerceptionEstimator, MaxObservedSpeedDropsAJumpAndKeepsAFastMover) {
+TEST(PerceptionEstimator, MaxObservedSpeedDropsAJumpAndKeepsFastMovers) {
   // GIVEN a face crossing at 1.5 m/s whose cluster jumps 0.8 m along its way and
   // stays there: the pairs spanning the jump read 1.5 + 0.8 / 0.2 = 5.5 m/s
   const SpeedLimitResult off = run_speed_limit(1.5, 0.8, 0.0);
@@ -1153,6 +1160,15 @@ TEST(PerceptionEstimator, MaxObservedSpeedDropsAJumpAndKeepsAFastMover) {
   const SpeedLimitResult fast = run_speed_limit(4.5, 0.0, 5.0);
   EXPECT_EQ(fast.rejected, 0u);
   EXPECT_NEAR(fast.final_speed, 4.5, 0.3);
-  std::printf("filter speed max: no limit %.2f, limit 5 m/s %.2f (%llu dropped); 4.5 m/s face %.2f\n",
-              off.max_speed, on.max_speed, static_cast<unsigned long long>(on.rejected), fast.final_speed);
+  // AND one crossing at 6.5 m/s, over it, is taken after 1.5 d_t of such observations
+  // (a jump's pairs span d_t): dropped for 0.3 s, then followed
+  const SpeedLimitResult faster = run_speed_limit(6.5, 0.0, 5.0);
+  EXPECT_EQ(faster.created, 1u);
+  EXPECT_GE(faster.rejected, 8u);
+  EXPECT_LE(faster.rejected, 10u);
+  EXPECT_NEAR(faster.final_speed, 6.5, 0.3);
+  std::printf("filter speed max: no limit %.2f, limit 5 m/s %.2f (%llu dropped); 4.5 m/s face %.2f; "
+              "6.5 m/s face %.2f (%llu dropped)\n",
+              off.max_speed, on.max_speed, static_cast<unsigned long long>(on.rejected), fast.final_speed,
+              faster.final_speed, static_cast<unsigned long long>(faster.rejected));
 }

@@ -244,9 +244,10 @@ struct PerceptionParams {
   /// itself holds below count_guard_max_camera_speed).
   double occlusion_velocity_max_camera_speed = 0.1;
   /// m/s, a velocity observation faster than this is dropped (the pair was a merge, an
-  /// identity swap or a jump of the visible part; the position is still observed);
+  /// identity swap or a jump of the visible part; the position is still observed),
+  /// unless such observations have come for 1.5 d_t in a row (a mover that fast);
   /// 0 = no limit (the paper).
-  double max_observed_speed = 0.0;
+  double max_observed_speed = 5.0;
   /// The count guard applies only while the camera moves slower than this (m/s):
   /// from a moving camera a cluster's size changes with range, view and FOV clipping,
   /// so a size change no longer tells a merge from a motion. 0 = always.
