@@ -322,10 +322,15 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         }
         // Faster than max_observed_speed: a merge, a swap or a jump of the visible part,
         // whose pairs span it for d_t, not a displacement; the position is still
-        // observed. A run of them longer than 1.5 d_t is a mover that fast: taken.
+        // observed. A run of them longer than 1.5 d_t is a mover that fast: taken. (A
+        // run is broken by a slower observation or by d_t without any.)
         const bool fast = p_.max_observed_speed > 0 && tr.velocity_obs.norm() > p_.max_observed_speed;
-        if (!fast) tr.t_fast_since = -1;
-        else if (tr.t_fast_since < 0) tr.t_fast_since = t;
+        if (!fast) {
+          tr.t_fast_since = -1;
+        } else {
+          if (tr.t_fast_since < 0 || t - tr.t_fast_last > p_.d_t) tr.t_fast_since = t;
+          tr.t_fast_last = t;
+        }
         if (fast && t - tr.t_fast_since < 1.5 * p_.d_t) {
           ++counters_.speed_rejected;
           tr.occlusion_obs = false;

@@ -41,6 +41,7 @@ struct Track {
   TimeS last_matched = 0;
   TimeS born = 0;         ///< time the track was created
   TimeS t_fast_since = -1;  ///< first of the current run of observations over max_observed_speed; < 0: none
+  TimeS t_fast_last = -1;   ///< the latest of them
   TimeS t_maneuver = -1e300;  ///< last manoeuvre (kf.maneuver_nis), re-identification or birth (early_velocity)
   int coast_misses = 0;       ///< consecutive coasting frames seen through (coast_clear_misses)
   int cluster = -1;       ///< index of the cluster matched this frame, -1 when coasting
