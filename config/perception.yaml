@@ -67,7 +67,8 @@ occlusion_velocity_max_camera_speed: 0.1  # m/s, occlusion pairs only while the 
 max_observed_speed: 5.0   # m/s, a velocity observation faster than this is dropped (a merge, a swap, a jump of the
                           # visible part; the position is still observed) unless they come for 1.5 d_t in a row (a mover
                           # that fast) (extension); 0: no limit (the paper). crossing-20 pipeline loop, seeds 501-740:
-                          # flight vel_err 0.448 -> 0.427 m/s, collisions 1.34 -> 1.30 a world (-0.05 +- 0.11)
+                          # flight vel_err 0.448 -> 0.427 m/s, collisions 1.34 -> 1.30 a world (-0.05 +- 0.11); 141-260:
+                          # 0.448 -> 0.428, 1.31 -> 1.38 (+0.07 +- 0.16)
 gate_last_observation: true   # matching gate d_m also around the last observed position
 match_position_weight: 0.4    # matching cost = eq. 1's feature distance + this x (distance / d_m) (extension); 0: the paper
 coast_clear_misses: 3     # frames a coasting track is seen through (in view, nothing there)
