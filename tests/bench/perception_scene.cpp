@@ -12,7 +12,8 @@
 // hovering: perception on a moving camera; its heading is held, or sweeps as the
 // planner's yaw scan with --yaw-scan (amplitude deg, period s).
 //
-// COMPONENT is perception, camera, egomotion or evaluator (as dynavoid-run --set).
+// COMPONENT is perception, camera, egomotion, evaluator or scenario (as dynavoid-run
+// --set; e.g. scenario.seed=12 or scenario.duration_s=8).
 // Prints one line of figures (MOTA, MOTP, velocity error, f_n, f_p, f_m, counts).
 // --matches writes every CLEAR MOT pair; --trace writes every matched track per frame
 // (its cluster's mean and track point, velocity observation, filter velocity, class,
@@ -22,6 +23,7 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -57,7 +59,7 @@ int main(int argc, char** argv) {
   std::string matches_path, trace_path;
   std::optional<Eigen::Vector3d> velocity;
   double yaw_scan[2] = {0.0, 1.2};
-  std::vector<std::string> set_perception, set_camera, set_ego, set_eval;
+  std::vector<std::string> set_perception, set_camera, set_ego, set_eval, set_scenario;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) return usage();
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
       else if (comp == "camera") set_camera.push_back(rest);
       else if (comp == "egomotion") set_ego.push_back(rest);
       else if (comp == "evaluator") set_eval.push_back(rest);
+      else if (comp == "scenario") set_scenario.push_back(rest);
       else {
         std::fprintf(stderr, "--set %s: unknown component '%s'\n", v.c_str(), comp.c_str());
         return 2;
@@ -91,7 +94,14 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const sim::Scenario scenario = sim::load_scenario(scenario_path);
+    const sim::Scenario scenario = [&] {
+      if (set_scenario.empty()) return sim::load_scenario(scenario_path);
+      YAML::Node n = YAML::LoadFile(scenario_path);
+      for (const auto& s : set_scenario) runtime::apply_override(n, s);
+      std::stringstream ss;
+      ss << n;
+      return sim::load_scenario_from_string(ss.str(), scenario_path);
+    }();
     sim::SimParams sp = sim::load_sim_params(config_dir + "/sim.yaml");
     camera::CameraParams cp;
     {

@@ -43,3 +43,15 @@ if(TARGET planner_sim_loop)
   add_test(NAME PlannerSimLoop.bad_config
            COMMAND sh -c "out=$($<TARGET_FILE:planner_sim_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/smoke.yaml --set planner.v_max=-1 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'planner.yaml:v_max'")
 endif()
+# scripts/compare.py: its parsing and statistics (doctest), and a paired run of three
+# smoke worlds whose table must show the flights (oracle obstacles, 0 collisions each).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Compare.doctest
+           COMMAND ${Python3_EXECUTABLE} -m doctest ${PROJECT_SOURCE_DIR}/scripts/compare.py)
+  if(TARGET planner_sim_loop)
+    add_test(NAME Compare.flights_smoke
+             COMMAND sh -c "out=$(${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/compare.py flights --build $<TARGET_FILE_DIR:planner_sim_loop>/.. --scenario config/scenarios/smoke.yaml --oracle --seeds 1-3 --jobs 1 --set planner.v_max=1.5 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 0 ] && echo \"$out\" | grep -q '^3 worlds of smoke.yaml' && echo \"$out\" | grep -q '^| collisions a world | 0.000 | 0.000 | +0.000 ± 0.000 |' && echo \"$out\" | grep -q '^| completed | 3 of 3 | 3 of 3 |' && echo \"$out\" | grep -Eq '^\\| v_mean \\(m/s\\) \\| [0-9.]+ \\| [0-9.]+ \\| -[0-9.]+ ± '")
+    set_tests_properties(Compare.flights_smoke PROPERTIES TIMEOUT 120)
+  endif()
+endif()

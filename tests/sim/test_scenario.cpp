@@ -160,7 +160,8 @@ TEST_P(SimScenarioFiles, ShippedScenarioLoads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SimScenario, SimScenarioFiles,
-                         ::testing::Values("perception-hover.yaml", "crossing-20.yaml",
+                         ::testing::Values("perception-hover.yaml", "perception-hover-b.yaml",
+                                           "perception-hover-c.yaml", "crossing-20.yaml",
                                            "system-demo.yaml", "smoke.yaml"));
 
 TEST(SimScenario, MissingFileIsAConfigError) {
