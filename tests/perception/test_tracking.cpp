@@ -469,6 +469,48 @@ TEST(PerceptionEdgeVelocity, APairClippedByTheBorderIsNoManoeuvreAndNoAccelerati
   EXPECT_LT(guarded.worst, 0.4);
 }
 
+TEST(PerceptionEdgeVelocity, BorderVelocityNoiseKeepsAConvergedVelocityThroughClippedPairs) {
+  // GIVEN the face of the test above: 0.6 m wide, 4 m ahead, +y at 1 m/s, confirmed
+  // dynamic in the clear, leaving the view by its left border from frame 30, its
+  // points 0.3 m back along its way for one frame while half out (frame 38)
+  auto run = [](double noise, std::vector<double>* v_unconfirmed) {
+    PerceptionParams p;
+    p.max_count_change = 0;
+    p.kf.border_velocity_noise = noise;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    double worst = 0;
+    for (int k = 0; k <= 45; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> face, pts;
+      add_front_face(face, 4.0, 2.4 + 1.0 * t - (k == 38 ? 0.3 : 0.0), 1.0, 0.3, 0.3, 0.05, 200, 200, 40);
+      for (const auto& q : face)
+        if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      const auto& tracks = per.tracker().tracks();
+      EXPECT_EQ(tracks.size(), 1u);
+      if (tracks.size() != 1) return worst;
+      if (tracks[0].cls != ObstacleClass::kDynamic && v_unconfirmed)
+        v_unconfirmed->push_back(tracks[0].kf.velocity().y());
+      if (k >= 38) worst = std::max(worst, std::abs(tracks[0].kf.velocity().y() - 1.0));
+    }
+    return worst;
+  };
+  std::vector<double> v1, v9;
+  const double worst1 = run(1.0, &v1), worst9 = run(9.0, &v9);
+  // THEN with the clipped pairs' velocity noise at 9 times (s.d. 3 times) the filter
+  // stays nearer the velocity it had in the clear than with them taken as any pair
+  // (0.32 and 0.16 m/s)
+  EXPECT_GT(worst1, 0.25);
+  EXPECT_LT(worst9, 0.2);
+  EXPECT_LT(worst9, 0.6 * worst1);
+  // AND before the track is confirmed dynamic nothing changes (an obstacle entering
+  // the view by the border is followed as fast as before)
+  ASSERT_FALSE(v1.empty());
+  ASSERT_EQ(v1.size(), v9.size());
+  for (std::size_t i = 0; i < v1.size(); ++i) EXPECT_DOUBLE_EQ(v1[i], v9[i]) << i;
+}
+
 TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlidingFronts) {
   // GIVEN a sphere (r 0.3 m) 3 m ahead crossing the view at 1 m/s, seen as a depth
   // camera sees it: only its half facing the camera, which slides round the sphere as

@@ -379,6 +379,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // An occlusion pair's velocity is noisier (a free edge swings with the limbs).
       Mat6 r = r_;
       if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
+      if (tr.border_obs && tr.cls == ObstacleClass::kDynamic)
+        r.block<3, 3>(3, 3) *= p_.kf.border_velocity_noise;
       if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic &&
           !(p_.kf.border_guard && tr.border_obs)) {
         // Manoeuvre: a velocity innovation beyond the gate (normalised innovation

@@ -60,6 +60,10 @@ struct KalmanParams {
   /// vehicle gives such pairs, and a reset on each of them replaced a converged
   /// velocity by the last noisy one. false: such pairs are treated as any other.
   bool border_guard = true;
+  /// A dynamic track's velocity observation from such a pair has this many times
+  /// kf.r_diag's velocity noise: the visible part's track point slows as the body
+  /// leaves the view, and the converged velocity is the better one. 1: as any pair.
+  double border_velocity_noise = 1.0;
   /// Eq. 2's control input a_{t-1} (extension; the paper sets it to 0): a matched
   /// track's acceleration from a quadratic fit of its track points over
   /// accel_window, fed to the prediction (B a) and used to refer the velocity
