@@ -422,6 +422,17 @@ TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeE
   EXPECT_NEAR(v_edge.x(), 0.0, 0.1);
 }
 
+// Frame k of a 0.6 m wide face 4 m ahead moving left (+y) at 1 m/s from y = 2.4,
+// leaving the view by its left border (y = 4 * 212 / 230 = 3.69 m) from frame 30, its
+// points 0.3 m back along its way at frame 38: the points the camera sees.
+static std::vector<PointRGB> leaving_face(int k) {
+  std::vector<PointRGB> face, pts;
+  add_front_face(face, 4.0, 2.4 + 1.0 * k * kFrame - (k == 38 ? 0.3 : 0.0), 1.0, 0.3, 0.3, 0.05, 200, 200, 40);
+  for (const auto& q : face)
+    if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
+  return pts;
+}
+
 TEST(PerceptionEdgeVelocity, APairClippedByTheBorderIsNoManoeuvreAndNoAcceleration) {
   // GIVEN a 0.6 m wide face 4 m ahead moving left (+y) at 1 m/s, confirmed dynamic in
   // the clear, then leaving the view by its left border (y = 4 * 212 / 230 = 3.69 m)
@@ -441,11 +452,7 @@ TEST(PerceptionEdgeVelocity, APairClippedByTheBorderIsNoManoeuvreAndNoAccelerati
     Run r;
     for (int k = 0; k <= 45; ++k) {
       const double t = k * kFrame;
-      std::vector<PointRGB> face, pts;
-      add_front_face(face, 4.0, 2.4 + 1.0 * t - (k == 38 ? 0.3 : 0.0), 1.0, 0.3, 0.3, 0.05, 200, 200, 40);
-      for (const auto& q : face)
-        if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
-      per.process(cloud_at(t, pts), cam, intrinsics());
+      per.process(cloud_at(t, leaving_face(k)), cam, intrinsics());
       const auto& tracks = per.tracker().tracks();
       EXPECT_EQ(tracks.size(), 1u);
       if (tracks.size() != 1) return r;
@@ -482,11 +489,7 @@ TEST(PerceptionEdgeVelocity, BorderVelocityNoiseKeepsAConvergedVelocityThroughCl
     double worst = 0;
     for (int k = 0; k <= 45; ++k) {
       const double t = k * kFrame;
-      std::vector<PointRGB> face, pts;
-      add_front_face(face, 4.0, 2.4 + 1.0 * t - (k == 38 ? 0.3 : 0.0), 1.0, 0.3, 0.3, 0.05, 200, 200, 40);
-      for (const auto& q : face)
-        if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
-      per.process(cloud_at(t, pts), cam, intrinsics());
+      per.process(cloud_at(t, leaving_face(k)), cam, intrinsics());
       const auto& tracks = per.tracker().tracks();
       EXPECT_EQ(tracks.size(), 1u);
       if (tracks.size() != 1) return worst;
