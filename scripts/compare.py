@@ -137,8 +137,29 @@ def run(cmd):
 
 
 def run_all(jobs, cmds):
+    """Every command's last line, in order; progress on stderr (one updating line on a
+    terminal, a line each tenth otherwise)."""
+    tty = sys.stderr.isatty()
+    done, step = 0, max(1, len(cmds) // 10)
+    out = [None] * len(cmds)
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as ex:
-        return list(ex.map(run, cmds))
+        futures = {ex.submit(run, c): i for i, c in enumerate(cmds)}
+        try:
+            for f in concurrent.futures.as_completed(futures):
+                out[futures[f]] = f.result()
+                done += 1
+                if tty:
+                    print(f"\rcompare.py: {done}/{len(cmds)} runs", end="", file=sys.stderr, flush=True)
+                elif done % step == 0 or done == len(cmds):
+                    print(f"compare.py: {done}/{len(cmds)} runs", file=sys.stderr, flush=True)
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
+        finally:
+            if tty:
+                print(file=sys.stderr)
+    return out
 
 
 def keep(args, name, lines):
