@@ -19,7 +19,7 @@ paired per seed: the mean difference, variant - baseline, with its standard erro
 
 --set applies to the variant only, --base-set to both (COMPONENT.key=value, as
 dynavoid-run --set). Without --set only the baseline is run and printed.
---keep DIR writes every run's output line there. Exit status: 0, 1 when a run failed
+--keep DIR writes every run's output line there; progress goes to stderr. Exit status: 0, 1 when a run failed
 (its error is printed), 2 on bad usage.
 """
 import argparse
