@@ -83,7 +83,7 @@ REPLAY_RE = re.compile(r"MOTA (\S+), MOTP (\S+) m, vel_err (\S+) m/s")
 
 
 def parse_replay(line):
-    """MOTA, MOTP and vel_err of a bench_perception_scene line (nan when absent).
+    """MOTA, MOTP and vel_err of a bench_perception_scene line ('nan' reads as nan).
 
     >>> parse_replay("hover: frames 9, MOTA 0.927, MOTP 0.083 m, vel_err 0.215 m/s, f_n 0")
     (0.927, 0.083, 0.215)
@@ -231,23 +231,18 @@ def flights(args, variants):
           + (f"; {sum(a == b for a, b in zip(per[0], per[1]))} flown alike" if two else ""))
     print("| measure | baseline | variant | paired difference |" if two else "| measure | value |")
     print("|---|---|---|---|" if two else "|---|---|")
-    measures = [("collisions a world", "collisions", 3), ("worlds without a collision", None, 0),
-                ("completed", "completed", 0), ("min clearance (m), mean", "min_clearance", 3),
+    counts = [("worlds without a collision", lambda f: f.get("collisions", 1) == 0),
+              ("completed", lambda f: f.get("completed", 0) == 1)]
+    for label, test in counts:
+        tot = [sum(1 for f in fs if test(f)) for fs in fields]
+        print(f"| {label} | {tot[0]} of {n} |" + (f" {tot[1]} of {n} | |" if two else ""))
+    measures = [("collisions a world", "collisions", 3), ("min clearance (m), mean", "min_clearance", 3),
                 ("unsafe steps a world", "unsafe", 1), ("v_mean (m/s)", "v_mean", 3),
                 ("a_mean (m/s²)", "a_mean", 3), ("l_traj (m)", "l_traj", 2)]
     if not args.oracle:
         measures += [("perception vel_err (m/s)", "vel_err", 3),
                      ("detection delay p50 (s)", "detect_delay_p50", 3)]
     for label, key, digits in measures:
-        if key is None:
-            vals = [[1.0 if f.get("collisions", 1) == 0 else 0.0 for f in fs] for fs in fields]
-            tot = [sum(v) for v in vals]
-            print(f"| {label} | {tot[0]:.0f} of {n} |" + (f" {tot[1]:.0f} of {n} | |" if two else ""))
-            continue
-        if key == "completed":
-            tot = [sum(f.get(key, 0) for f in fs) for fs in fields]
-            print(f"| {label} | {tot[0]:.0f} of {n} |" + (f" {tot[1]:.0f} of {n} | |" if two else ""))
-            continue
         vals = [[float(f.get(key, float("nan"))) for f in fs] for fs in fields]
         b = mean(vals[0])
         if not two:

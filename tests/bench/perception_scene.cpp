@@ -23,7 +23,6 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -94,14 +93,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const sim::Scenario scenario = [&] {
-      if (set_scenario.empty()) return sim::load_scenario(scenario_path);
-      YAML::Node n = YAML::LoadFile(scenario_path);
-      for (const auto& s : set_scenario) runtime::apply_override(n, s);
-      std::stringstream ss;
-      ss << n;
-      return sim::load_scenario_from_string(ss.str(), scenario_path);
-    }();
+    const sim::Scenario scenario = sim::load_scenario(scenario_path, set_scenario);
     sim::SimParams sp = sim::load_sim_params(config_dir + "/sim.yaml");
     camera::CameraParams cp;
     {

@@ -38,7 +38,6 @@
 #include <iostream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -227,12 +226,7 @@ int main(int argc, char** argv) {
       for (const auto& s : opt.sets[comp]) runtime::apply_override(n, s);
       return n;
     };
-    {
-      YAML::Node n = load("scenario", opt.scenario);
-      std::stringstream ss;
-      ss << n;
-      scenario = sim::load_scenario_from_string(ss.str(), opt.scenario);
-    }
+    scenario = sim::load_scenario(opt.scenario, opt.sets["scenario"]);
     {
       const std::string f = opt.config_dir + "/sim.yaml";
       runtime::ParamReader r(load("sim", f), f);

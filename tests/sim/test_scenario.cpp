@@ -167,3 +167,26 @@ INSTANTIATE_TEST_SUITE_P(SimScenario, SimScenarioFiles,
 TEST(SimScenario, MissingFileIsAConfigError) {
   EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), ConfigError);
 }
+
+TEST(SimScenario, OverridesApplyBeforeTheFileIsRead) {
+  // GIVEN the shipped crossing-20 (seed 7, 400 s, oracle perception)
+  const std::string path = std::string(DYNAVOID_SOURCE_DIR) + "/config/scenarios/crossing-20.yaml";
+  // WHEN it is loaded with --set style overrides, a nested one among them
+  const Scenario s = load_scenario(path, {"seed=12", "duration_s=8", "camera.fps=15"});
+  // THEN they replace the file's values and the rest is the file's
+  const Scenario f = load_scenario(path);
+  EXPECT_EQ(f.seed, 7u);
+  EXPECT_EQ(s.seed, 12u);
+  EXPECT_DOUBLE_EQ(s.duration_s, 8.0);
+  EXPECT_DOUBLE_EQ(s.camera.fps, 15.0);
+  ASSERT_TRUE(s.crossers && f.crossers);
+  EXPECT_EQ(s.crossers->count, f.crossers->count);
+  // AND an unknown or invalid key is a ConfigError naming the file and the key
+  try {
+    (void)load_scenario(path, {"sed=12"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("crossing-20.yaml:sed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_scenario(path, {"duration_s=-1"}), ConfigError);
+}

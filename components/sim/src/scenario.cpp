@@ -284,6 +284,13 @@ Scenario load(ParamReader r) {
 
 Scenario load_scenario(const std::string& path) { return load(ParamReader::from_file(path)); }
 
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  ParamReader r = ParamReader::from_file(path);
+  YAML::Node root = r.node();  // a handle: the overrides write through to r's node
+  for (const auto& o : overrides) runtime::apply_override(root, o);
+  return load(ParamReader(root, path));
+}
+
 Scenario load_scenario_from_string(const std::string& yaml, const std::string& origin) {
   return load(ParamReader::from_string(yaml, origin));
 }

@@ -96,6 +96,9 @@ void read(runtime::ParamReader& r, Scenario& s);
 
 /// Loads and validates a scenario file. Throws runtime::ConfigError "file:key: reason".
 Scenario load_scenario(const std::string& path);
+/// Same with `--set` overrides ("seed=12", "camera.fps=15", as runtime::apply_override)
+/// applied to the file's YAML before it is read.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
 /// Same from YAML text; `origin` names it in errors.
 Scenario load_scenario_from_string(const std::string& yaml, const std::string& origin = "<string>");
 
