@@ -121,6 +121,43 @@ TEST(PerceptionDbscan, MatchesBruteForceOnRandomClouds) {
   }
 }
 
+TEST(PerceptionDbscan, MatchesBruteForceOnSurfacesAndOnAWideBox) {
+  // A camera's cloud: surfaces sampled every 0.05 m with depth noise, denser than
+  // min_pts per cell (the dense grid over the cloud's box, whole cells reached in one
+  // search). The same surfaces with a copy 3 km away: the box is too large for the
+  // dense grid and the hash table serves (DBSCAN's two grids must agree).
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.f, 0.01f);
+  std::vector<PointRGB> pts;
+  const auto plane = [&](float x0, float y0, float z0, int ny, int nz, float tilt) {
+    for (int i = 0; i < ny; ++i)
+      for (int j = 0; j < nz; ++j)
+        pts.push_back({x0 + tilt * float(i) * 0.05f + noise(rng), y0 + 0.05f * float(i),
+                       z0 + 0.05f * float(j)});
+  };
+  plane(3.f, -1.f, 0.f, 20, 36, 0.f);    // a person-sized face
+  plane(3.2f, 0.25f, 0.3f, 14, 14, 0.5f);  // a slanted box face, about eps beside it
+  plane(6.f, -2.f, 0.f, 40, 30, 0.f);    // a wall patch
+  std::uniform_real_distribution<float> u(-4.f, 4.f);
+  for (int i = 0; i < 200; ++i) pts.push_back({u(rng) + 4.f, u(rng), 0.3f * u(rng) + 1.f});
+  std::shuffle(pts.begin(), pts.end(), rng);
+  std::vector<PointRGB> wide = pts;
+  for (std::size_t i = 0; i < pts.size(); i += 2)
+    wide.push_back({pts[i].x + 3000.f, pts[i].y, pts[i].z});
+  Dbscan db;
+  for (const auto* cloud : {&pts, &wide})
+    for (const int min_pts : {18, 60}) {
+      // WHEN clustered by both
+      std::vector<char> core_ref;
+      const auto ref = brute_force(*cloud, 0.3f, min_pts, core_ref);
+      const int n = db.run(*cloud, 0.3f, min_pts);
+      // THEN the labels and the core flags are identical
+      ASSERT_GE(n, 2);
+      EXPECT_EQ(db.labels(), ref) << cloud->size() << " points, min_pts " << min_pts;
+      for (std::size_t i = 0; i < cloud->size(); ++i) ASSERT_EQ(db.is_core()[i] != 0, core_ref[i] != 0);
+    }
+}
+
 TEST(PerceptionDbscan, TwoHandBuiltPlanesAreTwoClusters) {
   // GIVEN two 0.5 x 0.5 m planes sampled every 0.05 m, 1 m apart, and one far point
   std::vector<PointRGB> pts;

@@ -9,12 +9,18 @@ namespace dynavoid::perception {
 namespace {
 constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
 constexpr std::int64_t kCellBias = 1 << 20;  // 21 bits per axis
+constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
+// The dense grid is used while its box has at most this many cells, or this many a
+// point (4 bytes each; only the occupied ones are touched per run).
+constexpr std::size_t kDenseMinCells = 1 << 16;
+constexpr double kDenseCellsPerPoint = 32;
 
 inline std::int64_t cell_coord(float v, float inv_eps) {
-  const double c = std::floor(static_cast<double>(v) * inv_eps);
   // Points beyond +-2^20 cells share the border cell: still exact (distances are
   // checked), only slower. Keeps the key packing valid for any finite input.
-  return static_cast<std::int64_t>(std::clamp(c, -double(kCellBias), double(kCellBias - 1)));
+  const double c = std::clamp(static_cast<double>(v) * inv_eps, -double(kCellBias), double(kCellBias - 1));
+  const auto t = static_cast<std::int64_t>(c);  // floor without the libm call
+  return t - (c < static_cast<double>(t) ? 1 : 0);
 }
 inline std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
   return (static_cast<std::uint64_t>(x + kCellBias) << 42) |
@@ -70,22 +76,60 @@ int Dbscan::run(const std::vector<PointRGB>& points, float eps, int min_pts) {
   const float inv_eps = 1.0f / eps;
   const float eps2 = eps * eps;
 
-  // 1. Grid hash: one cell id per point.
-  std::size_t cap = 64;
-  while (cap < 2 * n) cap <<= 1;
-  table_keys_.assign(cap, kEmpty);
-  table_vals_.resize(cap);
-  table_mask_ = cap - 1;
+  // 1. Cell coordinates (edge eps) and their bounding box.
+  cell_xyz_.resize(3 * n);
+  std::int64_t lo[3] = {kCellBias, kCellBias, kCellBias}, hi[3] = {-kCellBias, -kCellBias, -kCellBias};
+  for (std::size_t i = 0; i < n; ++i) {
+    const float v[3] = {points[i].x, points[i].y, points[i].z};
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t c = cell_coord(v[a], inv_eps);
+      cell_xyz_[3 * i + a] = static_cast<std::int32_t>(c);
+      lo[a] = std::min(lo[a], c);
+      hi[a] = std::max(hi[a], c);
+    }
+  }
+  // 2. One cell id per point: a dense grid over the box (padded by one empty cell on
+  //    every side, so neighbour reads need no bounds check) when the box is small
+  //    against the cloud, as a camera's cloud is; else the hash table.
+  for (const std::uint64_t lin : dense_used_) dense_[lin] = kNoCell;  // last run's cells
+  dense_used_.clear();
   cell_keys_.clear();
   cell_of_point_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = points[i];
-    cell_of_point_[i] = cell_id(
-        pack(cell_coord(p.x, inv_eps), cell_coord(p.y, inv_eps), cell_coord(p.z, inv_eps)));
+  const std::uint64_t dim[3] = {std::uint64_t(hi[0] - lo[0] + 3), std::uint64_t(hi[1] - lo[1] + 3),
+                                std::uint64_t(hi[2] - lo[2] + 3)};
+  const double volume = double(dim[0]) * double(dim[1]) * double(dim[2]);
+  const bool dense = volume <= std::max(double(kDenseMinCells), kDenseCellsPerPoint * double(n));
+  const auto lin_of = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(x - lo[0] + 1) * dim[1] + std::uint64_t(y - lo[1] + 1)) * dim[2] +
+           std::uint64_t(z - lo[2] + 1);
+  };
+  if (dense) {
+    const auto cells = static_cast<std::size_t>(volume);
+    if (dense_.size() < cells) dense_.resize(cells, kNoCell);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* c = &cell_xyz_[3 * i];
+      const std::uint64_t lin = lin_of(c[0], c[1], c[2]);
+      std::uint32_t& id = dense_[lin];
+      if (id == kNoCell) {
+        id = static_cast<std::uint32_t>(dense_used_.size());
+        dense_used_.push_back(lin);
+      }
+      cell_of_point_[i] = id;
+    }
+  } else {
+    std::size_t cap = 64;
+    while (cap < 2 * n) cap <<= 1;
+    table_keys_.assign(cap, kEmpty);
+    table_vals_.resize(cap);
+    table_mask_ = cap - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t* c = &cell_xyz_[3 * i];
+      cell_of_point_[i] = cell_id(pack(c[0], c[1], c[2]));
+    }
   }
-  const std::size_t ncell = cell_keys_.size();
+  const std::size_t ncell = dense ? dense_used_.size() : cell_keys_.size();
 
-  // 2. Counting sort of the points by cell (contiguous memory per cell).
+  // Counting sort of the points by cell (contiguous memory per cell).
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_point_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -102,27 +146,46 @@ int Dbscan::run(const std::vector<PointRGB>& points, float eps, int min_pts) {
     orig_[s] = static_cast<std::uint32_t>(i);
   }
 
-  // 3. The (up to) 27 neighbour cells of every occupied cell.
+  // 3. The (up to) 27 neighbour cells of every occupied cell, its own first.
   nb_start_.assign(ncell + 1, 0);
   nb_cells_.clear();
-  for (std::size_t c = 0; c < ncell; ++c) {
-    const std::uint64_t k = cell_keys_[c];
-    const std::int64_t cx = static_cast<std::int64_t>((k >> 42) & 0x1FFFFF) - kCellBias;
-    const std::int64_t cy = static_cast<std::int64_t>((k >> 21) & 0x1FFFFF) - kCellBias;
-    const std::int64_t cz = static_cast<std::int64_t>(k & 0x1FFFFF) - kCellBias;
-    nb_cells_.push_back(static_cast<std::uint32_t>(c));  // own cell first (early exit)
+  if (dense) {
+    std::int64_t offset[26];
+    int k = 0;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
-          if (x < -kCellBias || x >= kCellBias || y < -kCellBias || y >= kCellBias ||
-              z < -kCellBias || z >= kCellBias)
-            continue;
-          const int nb = lookup(pack(x, y, z));
-          if (nb >= 0) nb_cells_.push_back(static_cast<std::uint32_t>(nb));
-        }
-    nb_start_[c + 1] = static_cast<std::uint32_t>(nb_cells_.size());
+        for (int dz = -1; dz <= 1; ++dz)
+          if (dx != 0 || dy != 0 || dz != 0)
+            offset[k++] = (std::int64_t(dx) * std::int64_t(dim[1]) + dy) * std::int64_t(dim[2]) + dz;
+    for (std::size_t c = 0; c < ncell; ++c) {
+      const std::uint64_t lin = dense_used_[c];
+      nb_cells_.push_back(static_cast<std::uint32_t>(c));
+      for (const std::int64_t o : offset) {
+        const std::uint32_t nb = dense_[static_cast<std::uint64_t>(std::int64_t(lin) + o)];
+        if (nb != kNoCell) nb_cells_.push_back(nb);
+      }
+      nb_start_[c + 1] = static_cast<std::uint32_t>(nb_cells_.size());
+    }
+  } else {
+    for (std::size_t c = 0; c < ncell; ++c) {
+      const std::uint64_t k = cell_keys_[c];
+      const std::int64_t cx = static_cast<std::int64_t>((k >> 42) & 0x1FFFFF) - kCellBias;
+      const std::int64_t cy = static_cast<std::int64_t>((k >> 21) & 0x1FFFFF) - kCellBias;
+      const std::int64_t cz = static_cast<std::int64_t>(k & 0x1FFFFF) - kCellBias;
+      nb_cells_.push_back(static_cast<std::uint32_t>(c));  // own cell first (early exit)
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
+            if (x < -kCellBias || x >= kCellBias || y < -kCellBias || y >= kCellBias ||
+                z < -kCellBias || z >= kCellBias)
+              continue;
+            const int nb = lookup(pack(x, y, z));
+            if (nb >= 0) nb_cells_.push_back(static_cast<std::uint32_t>(nb));
+          }
+      nb_start_[c + 1] = static_cast<std::uint32_t>(nb_cells_.size());
+    }
   }
 
   // 4. Core points (neighbour count with early exit at min_pts).
@@ -138,19 +201,32 @@ int Dbscan::run(const std::vector<PointRGB>& points, float eps, int min_pts) {
         const float* px = sx_.data();
         const float* py = sy_.data();
         const float* pz = sz_.data();
-        int cnt = 0;  // branch-free, vectorisable
-        for (int j = j0; j < e; ++j) {
-          const float dx = px[j] - x, dy = py[j] - y, dz = pz[j] - z;
-          cnt += (dx * dx + dy * dy + dz * dz <= eps2) ? 1 : 0;
+        // In blocks of 16, branch-free and vectorisable inside a block, with the
+        // early exit between blocks (a dense cell alone often has min_pts).
+        int j = j0;
+        for (; j + 16 <= e && count < need; j += 16) {
+          int cnt = 0;
+          for (int k = 0; k < 16; ++k) {
+            const float dx = px[j + k] - x, dy = py[j + k] - y, dz = pz[j + k] - z;
+            cnt += (dx * dx + dy * dy + dz * dz <= eps2) ? 1 : 0;
+          }
+          count += cnt;
         }
-        count += cnt;
+        if (count < need) {
+          int cnt = 0;
+          for (; j < e; ++j) {
+            const float dx = px[j] - x, dy = py[j] - y, dz = pz[j] - z;
+            cnt += (dx * dx + dy * dy + dz * dz <= eps2) ? 1 : 0;
+          }
+          count += cnt;
+        }
       }
       core_[s] = count >= need ? 1 : 0;
     }
   }
 
   // 5. Union-find over eps-linked core pairs.
-  //  a) pairs inside each cell; a cell whose cores then share one set is "uniform"
+  //  a) components inside each cell; a cell whose cores then share one set is "uniform"
   //     (it stays so: sets only merge);
   //  b) pairs of neighbouring cells (each pair once): two uniform cells already in
   //     one set are skipped, two uniform cells in different sets need only one
@@ -169,25 +245,37 @@ int Dbscan::run(const std::vector<PointRGB>& points, float eps, int min_pts) {
   cell_rep_.assign(ncell, -1);      // a core point of the cell, -1 when none
   cell_uniform_.assign(ncell, 0);
   for (std::size_t c = 0; c < ncell; ++c) {
-    const std::uint32_t b0 = cell_start_[c], e = cell_start_[c + 1];
-    for (std::uint32_t s = b0; s < e; ++s) {
-      if (!core_[s]) continue;
-      if (cell_rep_[c] < 0) cell_rep_[c] = static_cast<int>(s);
-      int rs = find(static_cast<int>(s));
-      for (std::uint32_t j = s + 1; j < e; ++j) {
-        if (!core_[j] || parent_[j] == rs || !close(s, j)) continue;
-        const int rj = find(static_cast<int>(j));
-        if (rj == rs) continue;
-        parent_[std::max(rs, rj)] = std::min(rs, rj);
-        rs = std::min(rs, rj);
+    // The cell's components by search over its cores not yet reached (each reached
+    // core leaves the list, so a dense cell costs little more than one scan); every
+    // member's parent is its component's seed.
+    pending_.clear();
+    for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
+      if (core_[s]) pending_.push_back(s);
+    if (pending_.empty()) continue;
+    cell_rep_[c] = static_cast<int>(pending_.front());
+    int components = 0;
+    while (!pending_.empty()) {
+      const std::uint32_t seed = pending_.back();
+      pending_.pop_back();
+      ++components;
+      stack_.assign(1, seed);
+      while (!stack_.empty()) {
+        const std::uint32_t a = stack_.back();
+        stack_.pop_back();
+        for (std::size_t i = 0; i < pending_.size();) {
+          const std::uint32_t q = pending_[i];
+          if (!close(a, q)) {
+            ++i;
+            continue;
+          }
+          parent_[q] = static_cast<int>(seed);
+          stack_.push_back(q);
+          pending_[i] = pending_.back();
+          pending_.pop_back();
+        }
       }
     }
-    if (cell_rep_[c] < 0) continue;
-    const int r = find(cell_rep_[c]);
-    bool uniform = true;
-    for (std::uint32_t s = b0; s < e && uniform; ++s)
-      if (core_[s] && find(static_cast<int>(s)) != r) uniform = false;
-    cell_uniform_[c] = uniform ? 1 : 0;
+    cell_uniform_[c] = components == 1 ? 1 : 0;
   }
   for (std::size_t c = 0; c < ncell; ++c) {
     if (cell_rep_[c] < 0) continue;

@@ -1,6 +1,7 @@
-// DBSCAN (Ester et al. 1996; paper 3.1) on a world point cloud, with a uniform
-// grid hash (cell edge = eps) so a neighbourhood query visits 27 cells: no O(n^2)
-// loop. All buffers are members and are reused from frame to frame.
+// DBSCAN (Ester et al. 1996; paper 3.1) on a world point cloud, on a uniform grid
+// (cell edge = eps) so a neighbourhood query visits 27 cells: no O(n^2) loop. The
+// grid is a dense array over the cloud's bounding box when that box is small against
+// the cloud (a camera's cloud), else a hash table. All buffers are members and are reused from frame to frame.
 #pragma once
 
 #include <cstddef>
@@ -48,6 +49,11 @@ class Dbscan {
   std::vector<std::uint32_t> table_vals_;
   std::uint64_t table_mask_ = 0;
   std::vector<std::uint64_t> cell_keys_;
+  // dense grid over the cloud's box: cell id by linear index (kNoCell when empty)
+  std::vector<std::uint32_t> dense_;
+  std::vector<std::uint64_t> dense_used_;  // linear index of each cell id (dense runs)
+  std::vector<std::int32_t> cell_xyz_;     // per point
+
   std::vector<std::uint32_t> cell_of_point_;
   std::vector<std::uint32_t> cell_start_, cell_cursor_;
   std::vector<std::uint32_t> nb_start_, nb_cells_;
@@ -58,6 +64,7 @@ class Dbscan {
   std::vector<int> parent_;
   std::vector<int> cell_rep_;
   std::vector<std::uint8_t> cell_uniform_;
+  std::vector<std::uint32_t> pending_, stack_;  // within-cell component search
   std::vector<int> root_label_;
 };
 
