@@ -97,6 +97,10 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   border_velocity_noise: 1.0  # such a pair's velocity noise on a dynamic track, times kf.r_diag's; 1: as any pair. 9
                           # gave crossing-20 pipeline flights vel_err 0.428 -> 0.393 m/s but collisions 1.217 -> 1.483 a
                           # world (seeds 501-620, +0.27 +- 0.15; +0.15 +- 0.10 with 141-260): off (perception README, Accuracy)
+  occlusion_guard: true   # while the count guard is off (camera moving or turning), a pair with an edge beside a nearer
+                          # surface at either end resets no manoeuvre and feeds no acceleration fit: moving-camera replay
+                          # vel_err 0.355 -> 0.275 / 0.308 -> 0.249 m/s, hover unchanged; crossing-20 pipeline flights
+                          # vel_err 0.428 -> 0.373, collisions +0.10 +- 0.11 a world (seeds 501-620, 141-260); false: as any pair
   accel_input: true       # eq. 2's a_{t-1} from a quadratic fit of the track points (extension); false: 0 (paper)
   accel_window: 0.5       # s, track-point samples of that fit (at least 5, spanning half of it)
   accel_max: 4.0          # m/s^2, bound on the estimate

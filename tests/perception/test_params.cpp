@@ -82,6 +82,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.maneuver_min_window, d.kf.maneuver_min_window);
   EXPECT_EQ(p.kf.border_guard, d.kf.border_guard);
   EXPECT_EQ(p.kf.border_velocity_noise, d.kf.border_velocity_noise);
+  EXPECT_EQ(p.kf.occlusion_guard, d.kf.occlusion_guard);
   EXPECT_EQ(p.kf.accel_input, d.kf.accel_input);
   EXPECT_EQ(p.kf.accel_window, d.kf.accel_window);
   EXPECT_EQ(p.kf.accel_max, d.kf.accel_max);
@@ -199,7 +200,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
       "reid_max_feature_distance: 0.3\nreid_gate: 1.5\nreid_time: 0.5\n"
       "position_update_without_velocity: false\n"
       "max_observed_speed: 6.5\n"
-      "kf: {q_diag: [1, 2, 3, 4, 5, 6], coast_brake: true, border_velocity_noise: 4}\nstatic_map: {voxel_size: 0.1, enabled: false}\n"
+      "kf: {q_diag: [1, 2, 3, 4, 5, 6], coast_brake: true, border_velocity_noise: 4, occlusion_guard: false}\nstatic_map: {voxel_size: 0.1, enabled: false}\n"
       "shape: {velocity: true, max_points: 64, common_radius: 0.08}\n");
   EXPECT_TRUE(p.shape.velocity);
   EXPECT_EQ(p.shape.max_points, 64);
@@ -212,6 +213,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
   EXPECT_DOUBLE_EQ(p.kf.q_diag[5], 6.0);
   EXPECT_TRUE(p.kf.coast_brake);
   EXPECT_DOUBLE_EQ(p.kf.border_velocity_noise, 4.0);
+  EXPECT_FALSE(p.kf.occlusion_guard);
   EXPECT_DOUBLE_EQ(p.max_observed_speed, 6.5);
   EXPECT_DOUBLE_EQ(p.static_map.voxel_size, 0.1);
   EXPECT_FALSE(p.static_map.enabled);

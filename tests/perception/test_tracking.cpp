@@ -514,6 +514,51 @@ TEST(PerceptionEdgeVelocity, BorderVelocityNoiseKeepsAConvergedVelocityThroughCl
   for (std::size_t i = 0; i < v1.size(); ++i) EXPECT_DOUBLE_EQ(v1[i], v9[i]) << i;
 }
 
+TEST(PerceptionEdgeVelocity, APairBesideAnOccluderIsNoManoeuvreWhileTheCameraMoves) {
+  // GIVEN a camera flying +x at 0.6 m/s (over the count guard's 0.5 m/s: every pair is
+  // taken), a 0.6 m wide face 4 m ahead of it crossing +y at 1 m/s, and a nearer face
+  // 2.5 m ahead (y 0.3 to 1.3; its shadow at 4 m starts at y = 0.48), both carried
+  // with the camera: the mover is confirmed dynamic in the clear, goes behind the
+  // nearer face from frame 35, and at frame 40, partly hidden, its points lie 0.3 m
+  // back along its way for one frame (a visible part jumping as an occluder uncovers
+  // or covers it): pairs beyond the manoeuvre gate
+  auto run = [](bool guard) {
+    PerceptionParams p;
+    p.kf.occlusion_guard = guard;
+    Perception per(p);
+    double worst = 0;
+    for (int k = 0; k <= 48; ++k) {
+      const double t = k * kFrame, x = 0.6 * t;
+      std::vector<PointRGB> face, pts;
+      add_front_face(pts, x + 2.5, 0.8, 1.0, 0.5, 0.6, 0.05, 90, 160, 90);
+      add_front_face(face, x + 4.0, -1.0 + 1.0 * t - (k == 40 ? 0.3 : 0.0), 1.0, 0.3, 0.4, 0.05, 200, 200, 40);
+      for (const auto& q : face)
+        if (q.y * 2.5 / 4.0 < 0.3) pts.push_back(q);  // not behind the nearer face
+      per.process(cloud_at(t, pts), camera_pose({x, 0, 1}), intrinsics());
+      const Track* mover = nullptr;
+      for (const auto& tr : per.tracker().tracks())
+        if (tr.kf.position().x() > x + 3.5) mover = &tr;
+      EXPECT_NE(mover, nullptr) << k;
+      if (!mover) return worst;
+      if (k == 34) {
+        EXPECT_EQ(mover->cls, ObstacleClass::kDynamic);
+      }
+      if (k == 39) {
+        EXPECT_TRUE(mover->occluded_obs);
+      }
+      if (k >= 40) worst = std::max(worst, std::abs(mover->kf.velocity().y() - 1.0));
+    }
+    return worst;
+  };
+  // THEN unguarded, a manoeuvre reset on a glitched pair hands the filter the glitch;
+  // guarded, the glitch is filtered as any observation (2.47 and 0.48 m/s)
+  const double open = run(false), guarded = run(true);
+  EXPECT_GT(open, 1.5);
+  EXPECT_LT(guarded, 0.6);
+  EXPECT_LT(guarded, 0.3 * open);
+  std::printf("occlusion guard: worst filter error %.2f m/s off, %.2f m/s on\n", open, guarded);
+}
+
 TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlidingFronts) {
   // GIVEN a sphere (r 0.3 m) 3 m ahead crossing the view at 1 m/s, seen as a depth
   // camera sees it: only its half facing the camera, which slides round the sphere as

@@ -179,6 +179,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("maneuver_min_window", p.kf.maneuver_min_window);
     c.get("border_guard", p.kf.border_guard);
     c.get("border_velocity_noise", p.kf.border_velocity_noise);
+    c.get("occlusion_guard", p.kf.occlusion_guard);
     c.get("accel_input", p.kf.accel_input);
     c.get("accel_window", p.kf.accel_window);
     c.get("accel_max", p.kf.accel_max);

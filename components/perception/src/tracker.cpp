@@ -63,6 +63,7 @@ void Tracker::predict(TimeS t) {
     tr.has_velocity_obs = false;
     tr.occlusion_obs = false;
     tr.border_obs = false;
+    tr.occluded_obs = false;
   }
 }
 
@@ -294,6 +295,10 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           return (hidden[0] && !occluded[0]) || (hidden[1] && !occluded[1]);
         };
         tr.border_obs = at_border(s.edge_hidden, s.edge_occluded) || at_border(c.edge_hidden, c.edge_occluded);
+        // Only while the count guard is off (a moving or turning camera): when it is
+        // on, a pair that an occluder changed is rejected or taken by its free edge.
+        tr.occluded_obs = (s.edge_occluded[0] || s.edge_occluded[1] || c.edge_occluded[0] || c.edge_occluded[1]) &&
+                          !camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate);
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         // shape.velocity: the surface seen at both ends laid on itself, from the track
@@ -347,7 +352,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       const bool camera_slow =
           camera_within(p_.kf.accel_max_camera_speed, p_.kf.accel_max_camera_rate);
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
-          tr.has_velocity_obs && !(p_.kf.border_guard && tr.border_obs)) {
+          tr.has_velocity_obs && !(p_.kf.border_guard && tr.border_obs) &&
+          !(p_.kf.occlusion_guard && tr.occluded_obs)) {
         if (auto f = fit_acceleration(tr, t, p_.kf.accel_window, tr.t_maneuver, p_.use_track_point,
                                       p_.kf.accel_horizontal)) {
           // Only the component along the way travelled (the samples' principal
@@ -382,7 +388,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       if (tr.border_obs && tr.cls == ObstacleClass::kDynamic)
         r.block<3, 3>(3, 3) *= p_.kf.border_velocity_noise;
       if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic &&
-          !(p_.kf.border_guard && tr.border_obs)) {
+          !(p_.kf.border_guard && tr.border_obs) && !(p_.kf.occlusion_guard && tr.occluded_obs)) {
         // Manoeuvre: a velocity innovation beyond the gate (normalised innovation
         // squared, 3 dof) means the constant-velocity model broke (a turn, a stop, a
         // reversal); the filter's covariance is reset towards the initial one so that

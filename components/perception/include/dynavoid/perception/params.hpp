@@ -64,6 +64,13 @@ struct KalmanParams {
   /// kf.r_diag's velocity noise: the visible part's track point slows as the body
   /// leaves the view, and the converged velocity is the better one. 1: as any pair.
   double border_velocity_noise = 1.0;
+  /// While the count guard is off (the camera faster or turning faster than its
+  /// count_guard_max_camera_speed / _rate), a displacement pair with a silhouette edge
+  /// beside a nearer surface at either end (an occluder covers part of the obstacle)
+  /// resets no manoeuvre and feeds no acceleration fit: the visible part's track point
+  /// jumps as the occluder uncovers or covers it, and a reset on each such pair handed
+  /// the filter the jump. false: such pairs are treated as any other.
+  bool occlusion_guard = true;
   /// Eq. 2's control input a_{t-1} (extension; the paper sets it to 0): a matched
   /// track's acceleration from a quadratic fit of its track points over
   /// accel_window, fed to the prediction (B a) and used to refer the velocity
