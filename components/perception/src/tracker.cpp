@@ -348,7 +348,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // From a moving or turning camera the track point's surface offset changes with
       // range and view, which the fit reads as acceleration: only while the camera is
       // slow and turns slowly. Nor from a pair clipped by the image border
-      // (kf.border_guard): the visible part's centroid slows as the body leaves the view.
+      // (kf.border_guard): the visible part's centroid slows as the body leaves the view;
+      // nor from one beside an occluder (kf.occlusion_guard).
       const bool camera_slow =
           camera_within(p_.kf.accel_max_camera_speed, p_.kf.accel_max_camera_rate);
       if (p_.kf.accel_input && camera_slow && tr.cls == ObstacleClass::kDynamic &&
@@ -393,8 +394,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         // squared, 3 dof) means the constant-velocity model broke (a turn, a stop, a
         // reversal); the filter's covariance is reset towards the initial one so that
         // it follows the observation instead of lagging behind it. Not on a pair
-        // clipped by the image border (kf.border_guard): there a large innovation is
-        // the visible part jumping, and a reset would hand the filter that jump.
+        // clipped by the image border (kf.border_guard) or, from a moving camera, one
+        // beside an occluder (kf.occlusion_guard): there a large innovation is the
+        // visible part jumping, and a reset would hand the filter that jump.
         const Eigen::Vector3d dv = tr.velocity_obs - tr.kf.velocity();
         const Eigen::Matrix3d s_vv = tr.kf.P().block<3, 3>(3, 3) + r.block<3, 3>(3, 3);
         if (dv.dot(s_vv.ldlt().solve(dv)) > p_.kf.maneuver_nis) {
