@@ -48,7 +48,7 @@ struct Track {
   bool has_velocity_obs = false;             ///< a velocity observation this frame
   bool occlusion_obs = false;                ///< ... from a count-rejected pair (occlusion_velocity)
   bool border_obs = false;                   ///< ... from a pair clipped by the image border at either end
-  bool occluded_obs = false;                 ///< ... from a pair with an edge beside a nearer surface at either end
+  bool occluded_obs = false;                 ///< ... from a pair with an edge beside a nearer surface at either end, while the count guard is off (kf.occlusion_guard)
   /// Eq. 2's a_{t-1} for the next prediction (kf.accel_input), zero when unknown.
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   /// kf.coast_brake: the last fitted acceleration, when it opposed the observed
