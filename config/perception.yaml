@@ -18,6 +18,8 @@ s_c: 3                    # consecutive static classifications that drop a track
 dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
 early_velocity: true      # a new track's first velocity observations over >= kf.maneuver_min_window (as after a
                           # manoeuvre) until d_t has passed (extension); false: after 0.75 d_t
+early_velocity_min_window: 0.03  # s, a new track's first velocity pair spans at least this (1 frame at 30 Hz; its
+                          # noise is kf.r_diag's x (kf.maneuver_min_window / span)^2); 0.066: 2 frames, as before
 static_map_veto: true     # a moving observation of a cluster mostly in the static map does not count
                           # towards dynamic_confirm (a mover merging with or occluding it), a dynamic track
                           # coasts through a merge with one (a cluster bigger than its own by max_count_change),

@@ -106,6 +106,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.size_hold_time, d.size_hold_time);
   EXPECT_EQ(p.static_map_veto, d.static_map_veto);
   EXPECT_EQ(p.early_velocity, d.early_velocity);
+  EXPECT_EQ(p.early_velocity_min_window, d.early_velocity_min_window);
   EXPECT_EQ(p.edge_velocity, d.edge_velocity);
   EXPECT_EQ(p.track_point_view_correction, d.track_point_view_correction);
   EXPECT_EQ(p.edge_occluders, d.edge_occluders);

@@ -601,9 +601,11 @@ TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlid
 
 TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterTwoFrames) {
   // GIVEN a 0.5 x 0.5 face 4 m ahead moving left at 1 m/s from the first frame
-  auto first_obs = [](bool early, Eigen::Vector3d& v) {
+  double gain = 0;  // filter velocity / observed velocity at the first observation
+  auto first_obs = [&gain](bool early, Eigen::Vector3d& v, double min_window = 0.066) {
     PerceptionParams p;
     p.early_velocity = early;
+    p.early_velocity_min_window = min_window;
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
     for (int k = 0; k < 10; ++k) {
@@ -614,6 +616,7 @@ TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterTwoFra
       const auto& tracks = per.tracker().tracks();
       if (tracks.size() == 1 && tracks[0].has_velocity_obs) {
         v = tracks[0].velocity_obs;
+        gain = tracks[0].kf.velocity().y() / v.y();
         return k;
       }
     }
@@ -621,11 +624,20 @@ TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterTwoFra
   };
   // THEN its first velocity observation comes at frame 2 (0.067 s >=
   // kf.maneuver_min_window) instead of frame 5 (0.167 s >= 0.75 d_t), and is right
+  // and the filter takes it nearly whole (p0 1 against R 0.04: gain 0.96)
   Eigen::Vector3d v_early, v_late;
-  EXPECT_EQ(first_obs(true, v_early), 2);
   EXPECT_EQ(first_obs(false, v_late), 5);
+  EXPECT_EQ(first_obs(true, v_early), 2);
   EXPECT_NEAR(v_early.y(), 1.0, 0.05);
   EXPECT_NEAR(v_late.y(), 1.0, 0.05);
+  EXPECT_NEAR(gain, 1.0 / (1.0 + 0.04), 0.01);
+  // AND with early_velocity_min_window at one frame it comes at frame 1, right too,
+  // with the noise of a pair half as long: R x (0.066 / 0.033)^2, gain 1 / (1 + 0.157)
+  Eigen::Vector3d v_one;
+  EXPECT_EQ(first_obs(true, v_one, 0.03), 1);
+  EXPECT_NEAR(v_one.y(), 1.0, 0.05);
+  const double r_one = 0.04 * std::pow(0.066 / kFrame, 2);
+  EXPECT_NEAR(gain, 1.0 / (1.0 + r_one), 0.01);
 }
 
 TEST(PerceptionFovOverlap, NewlyAppearedObstacleIsReportedButNotAnalysed) {

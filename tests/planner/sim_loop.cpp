@@ -12,7 +12,10 @@
 // 4 m of the vehicle, the median ratio of the raw velocity observations, and the
 // detection delay: from a mover's AABB entering the frustum, after 0.7 s out of it, to
 // the first report within 0.5 m of it that is dynamic or moving, p50 / p90, with the
-// count of such entries never reported). Used to
+// count of such entries never reported; seen_delay: the same to the first report of
+// any class; along_by_age / near_along_by_age: the along-track ratio of the report
+// nearest each mover in view, all / within 4 m of the vehicle, by the time since its
+// entry, in bins [0, 0.2, 0.4, 0.6, 1, 2, inf) s, as median/count/share under 0.5). Used to
 // sweep parameters in seconds (oracle, 0.5 s a crossing-20 world) or minutes
 // (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
 // t_pl is the measured step time and the solver has a wall-time limit, so runs of one
@@ -20,7 +23,7 @@
 // planner.solver.max_time_s=10 makes them repeat exactly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
-//                    [--pipeline [--truth-velocity]] [--log FILE.csv]
+//                    [--pipeline [--truth-velocity | --truth-state]] [--log FILE.csv]
 //
 // C is sim, bridge, planner or scenario (as dynavoid-run --set; with --pipeline also
 // camera, egomotion, perception). Prints one summary line (key=value) and, with --trace,
@@ -28,6 +31,8 @@
 // --truth-velocity (diagnostic, with --pipeline): each reported obstacle's velocity is
 // replaced by the nearest mover's true velocity (within 0.5 m), to tell the share of
 // velocity errors in the collisions from that of detection and position.
+// --truth-state (diagnostic, with --pipeline): the position, box and class (dynamic) too,
+// so that what is left is which movers are reported and when.
 // Exit 0: the mission completed without collision; 1: otherwise; 2: bad input.
 #include <algorithm>
 #include <array>
@@ -163,6 +168,9 @@ struct Options {
   // velocity of the nearest moving truth within 0.5 m, to tell velocity errors from
   // detection and position errors.
   bool truth_velocity = false;
+  // Diagnostic (with --pipeline): as --truth-velocity, and the position, box and
+  // class too (dynamic): what is left is detection (which movers are reported, when).
+  bool truth_state = false;
   std::string log;  // CSV of every planning step
 };
 
@@ -192,6 +200,8 @@ int main(int argc, char** argv) {
       opt.trace = true;
     } else if (a == "--truth-velocity") {
       opt.truth_velocity = true;
+    } else if (a == "--truth-state") {
+      opt.truth_velocity = opt.truth_state = true;
     } else if (a == "--pipeline") {
 #if DYNAVOID_SIM_LOOP_PIPELINE
       opt.pipeline = true;
@@ -301,12 +311,20 @@ int main(int argc, char** argv) {
   // --pipeline: detection delay, from a mover's AABB entering the frustum (after 0.7 s
   // out of it) to the first report within 0.5 m of it that is dynamic or moving.
   struct Episode {
-    bool open = false, reported = false;
+    bool open = false, reported = false, seen = false;
     double t_enter = 0, t_last_in = -1e9;
   };
+  std::vector<double> seen_delays;  // to the first report of any class within 0.5 m
   std::map<std::uint32_t, Episode> episodes;
   std::vector<double> detect_delays;
   long episodes_unreported = 0;
+  // --pipeline: the along-track ratio of the report nearest each mover in view (any
+  // class; a static or unknown report counts at its own velocity), by the time since
+  // the mover's episode began (bins at kAgeEdges, s); then the same for movers within
+  // 4 m of the vehicle.
+  constexpr double kAgeEdges[] = {0.2, 0.4, 0.6, 1.0, 2.0};
+  constexpr std::size_t kAgeBins = std::size(kAgeEdges) + 1;
+  std::array<std::vector<double>, 2 * kAgeBins> age_ratios;
   bridge::OffboardStateMachine offboard(bridge_params);
   planner::Session session(planner_params);
   std::vector<Eigen::Vector3d> mission;
@@ -459,19 +477,41 @@ int main(int argc, char** argv) {
             if (g.in_fov) {
               if (!e.open || now - e.t_last_in > 0.7) {
                 if (e.open && !e.reported) ++episodes_unreported;
-                e = Episode{true, false, now, now};
+                e = Episode{true, false, false, now, now};
               }
               e.t_last_in = now;
             }
             if (!e.open || e.reported) continue;
             for (const auto& o : set.obstacles) {
               if ((o.position - g.centroid).head<2>().norm() > 0.5) continue;
+              if (!e.seen && !o.from_static_map) {
+                e.seen = true;
+                seen_delays.push_back(now - e.t_enter);
+              }
               if (o.cls == ObstacleClass::kDynamic || o.velocity.norm() > 0.3) {
                 e.reported = true;
                 detect_delays.push_back(now - e.t_enter);
                 break;
               }
             }
+          }
+          for (const auto& g : simulator.ground_truth().obstacles) {
+            const auto it = episodes.find(g.id);
+            if (!g.dynamic || !g.in_fov || it == episodes.end() || !it->second.open) continue;
+            if (g.velocity.head<2>().norm() < 0.5) continue;
+            const Obstacle* best = nullptr;
+            double bd = 0.5;
+            for (const auto& o : set.obstacles) {
+              const double d = (o.position - g.centroid).head<2>().norm();
+              if (!o.from_static_map && d < bd) bd = d, best = &o;
+            }
+            if (!best) continue;
+            const double age = now - it->second.t_enter;
+            std::size_t b = 0;
+            while (b + 1 < kAgeBins && age >= kAgeEdges[b]) ++b;
+            age_ratios[b].push_back(along(best->velocity, g));
+            if ((g.centroid - simulator.true_state().p).head<2>().norm() < 4.0)
+              age_ratios[kAgeBins + b].push_back(along(best->velocity, g));
           }
           // The raw velocity observations (track-point displacement over d_t).
           for (const auto& tr : perc->tracker().tracks())
@@ -488,7 +528,14 @@ int main(int argc, char** argv) {
                 const double d = (g.centroid - o.position).head<2>().norm();
                 if (g.dynamic && d < bd) bd = d, best = &g;
               }
-              if (best) o.velocity = best->velocity;
+              if (!best) continue;
+              o.velocity = best->velocity;
+              if (opt.truth_state) {
+                o.position = best->centroid;
+                o.aabb_min = best->aabb_min;
+                o.aabb_max = best->aabb_max;
+                o.cls = ObstacleClass::kDynamic;
+              }
             }
             session.on_obstacles(aided);
           } else {
@@ -614,11 +661,24 @@ int main(int argc, char** argv) {
   if (log) std::fclose(log);
   const auto fs = flight.compute(t_first, reached.empty() ? std::nullopt : std::optional<TimeS>(reached.back().t), reached);
   const bool completed = judged >= n_wp;
+  auto by_age = [&](std::size_t first) {  // median/count/share under 0.5 per age bin
+    std::string r;
+    for (std::size_t b = first; b < first + kAgeBins; ++b) {
+      const auto& v = age_ratios[b];
+      const auto slow = std::count_if(v.begin(), v.end(), [](double x) { return x < 0.5; });
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%.3f/%zu/%.2f", b == first ? "" : ",", median(v), v.size(),
+                    static_cast<double>(slow) / std::max<std::size_t>(1, v.size()));
+      r += buf;
+    }
+    return r;
+  };
   std::printf("scenario=%s completed=%d sim_time=%.1f collisions=%zu min_clearance=%.3f waypoints=%zu/%zu "
               "a_mean=%.3f v_mean=%.3f l_traj=%.2f max_speed=%.2f steps=%llu unsafe=%llu no_safe=%llu "
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
               "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f obs_along_ratio_p50=%.3f "
-              "detect_delay_p50=%.3f detect_delay_p90=%.3f detected=%zu undetected=%ld\n",
+              "detect_delay_p50=%.3f detect_delay_p90=%.3f detected=%zu undetected=%ld "
+              "along_by_age=%s near_along_by_age=%s seen_delay_p50=%.3f seen_delay_p90=%.3f\n",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
@@ -628,6 +688,7 @@ int main(int argc, char** argv) {
               opt.pipeline ? 1 : 0, clouds_used, clouds_dropped, mean(vel_ratios), mean(vel_errs),
               median(vel_errs), mean(near_ratios), median(near_ratios), median(near_errs),
               median(obs_ratios), median(detect_delays), quantile(detect_delays, 0.9), detect_delays.size(),
-              episodes_unreported);
+              episodes_unreported, by_age(0).c_str(), by_age(kAgeBins).c_str(),
+              median(seen_delays), quantile(seen_delays, 0.9));
   return completed && simulator.collisions().empty() ? 0 : 1;
 }

@@ -86,6 +86,7 @@ Validation PerceptionParams::validate() const {
       require_diag6("kf.p0_diag", kf.p0_diag, false),
       require_non_negative("kf.maneuver_nis", kf.maneuver_nis),
       require_positive("kf.maneuver_min_window", kf.maneuver_min_window),
+      require_positive("early_velocity_min_window", early_velocity_min_window),
       require_positive("kf.accel_window", kf.accel_window),
       require_non_negative("size_hold_time", size_hold_time),
       require_non_negative("kf.accel_max", kf.accel_max),
@@ -125,6 +126,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("dynamic_confirm", p.dynamic_confirm);
   r.get("static_map_veto", p.static_map_veto);
   r.get("early_velocity", p.early_velocity);
+  r.get("early_velocity_min_window", p.early_velocity_min_window);
   r.get("report_unconfirmed_velocity", p.report_unconfirmed_velocity);
   r.get("dynamic_release", p.dynamic_release);
   r.get("dynamic_hold_travel", p.dynamic_hold_travel);

@@ -234,12 +234,17 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       int best = -1;
       double best_err = 0;
       const bool after_maneuver = t - tr.t_maneuver < p_.d_t;
+      // A new track's first pairs (early_velocity: t_maneuver is its birth) have their
+      // own shortest window.
+      const double min_window = p_.early_velocity && tr.t_maneuver == tr.born
+                                    ? p_.early_velocity_min_window
+                                    : p_.kf.maneuver_min_window;
       for (int i = 0; i < tr.hist_size; ++i) {
         const double age = t - tr.sample(i).t;
         if (after_maneuver) {
           // Within d_t of a manoeuvre: the oldest sample taken since it, at least
-          // kf.maneuver_min_window old (a d_t window would still span the manoeuvre).
-          if (tr.sample(i).t + 1e-9 < tr.t_maneuver || age < p_.kf.maneuver_min_window) continue;
+          // min_window old (a d_t window would still span the manoeuvre).
+          if (tr.sample(i).t + 1e-9 < tr.t_maneuver || age < min_window) continue;
           if (best < 0) best = i;  // samples are oldest first
           continue;
         }
@@ -388,6 +393,11 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
       if (tr.border_obs && tr.cls == ObstacleClass::kDynamic)
         r.block<3, 3>(3, 3) *= p_.kf.border_velocity_noise;
+      // A pair shorter than kf.maneuver_min_window (a new track's first, with
+      // early_velocity_min_window below it) divides the same position noise by less
+      // time: its velocity noise grows as the square of the ratio.
+      if (obs_age > 0 && obs_age < p_.kf.maneuver_min_window)
+        r.block<3, 3>(3, 3) *= std::pow(p_.kf.maneuver_min_window / obs_age, 2);
       if (p_.kf.maneuver_nis > 0 && tr.cls == ObstacleClass::kDynamic &&
           !(p_.kf.border_guard && tr.border_obs) && !(p_.kf.occlusion_guard && tr.occluded_obs)) {
         // Manoeuvre: a velocity innovation beyond the gate (normalised innovation

@@ -154,6 +154,13 @@ struct PerceptionParams {
   /// detection delay p50 0.34 -> 0.23 s, 0.66 fewer collisions a world). false: the
   /// first after 0.75 d_t.
   bool early_velocity = true;
+  /// s, with early_velocity: a new track's first velocity observation comes from a
+  /// sample at least this old (kf.maneuver_min_window governs the manoeuvres' own):
+  /// one frame at 30 Hz, whose stamps jitter by 2 ms. A pair shorter than
+  /// kf.maneuver_min_window has its velocity noise scaled by (maneuver_min_window /
+  /// span)^2 (the same position noise over less time). Against 0.066: crossing-20
+  /// detection delay 0.22 -> 0.19 s, collisions -0.21 +- 0.12 a world (240 worlds).
+  double early_velocity_min_window = 0.03;
   /// A moving observation of a cluster that lies mostly in the static map's occupied
   /// voxels (its static prior) does not count towards dynamic_confirm: it is a mover
   /// merging with a static obstacle or occluding part of it (extension). With it, a
