@@ -599,7 +599,7 @@ TEST(PerceptionTrackPoint, ViewCorrectionGivesACrossingSpheresVelocityNotItsSlid
   EXPECT_NEAR(v_centre.x(), 0.0, 0.05);
 }
 
-TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterTwoFrames) {
+TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterOneOrTwoFrames) {
   // GIVEN a 0.5 x 0.5 face 4 m ahead moving left at 1 m/s from the first frame
   double gain = 0;  // filter velocity / observed velocity at the first observation
   auto first_obs = [&gain](bool early, Eigen::Vector3d& v, double min_window = 0.066) {
@@ -622,9 +622,10 @@ TEST(PerceptionClassification, EarlyVelocityGivesANewMoverItsVelocityAfterTwoFra
     }
     return -1;
   };
-  // THEN its first velocity observation comes at frame 2 (0.067 s >=
-  // kf.maneuver_min_window) instead of frame 5 (0.167 s >= 0.75 d_t), and is right
-  // and the filter takes it nearly whole (p0 1 against R 0.04: gain 0.96)
+  // THEN with early_velocity_min_window at two frames (0.066, kf.maneuver_min_window's
+  // value) its first velocity observation comes at frame 2 instead of frame 5
+  // (0.167 s >= 0.75 d_t), and is right, and the filter takes it nearly whole (p0 1
+  // against R 0.04: gain 0.96)
   Eigen::Vector3d v_early, v_late;
   EXPECT_EQ(first_obs(false, v_late), 5);
   EXPECT_EQ(first_obs(true, v_early), 2);
