@@ -16,7 +16,7 @@ d_t: 0.2                  # s, interval of the track-point displacement (velocit
 v_dy: 0.3                 # m/s, obstacles faster than this are dynamic (Table 2)
 s_c: 3                    # consecutive static classifications that drop a track to the map (Table 2)
 dynamic_confirm: 6        # consecutive dynamic classifications before a track is dynamic
-early_velocity: true      # a new track's first velocity observations over >= kf.maneuver_min_window (as after a
+early_velocity: true      # a new track's first velocity observations over >= early_velocity_min_window (as after a
                           # manoeuvre) until d_t has passed (extension); false: after 0.75 d_t
 early_velocity_min_window: 0.03  # s, a new track's first velocity pair spans at least this (1 frame at 30 Hz; its
                           # noise is kf.r_diag's x (kf.maneuver_min_window / span)^2); 0.066: 2 frames, as before

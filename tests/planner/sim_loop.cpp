@@ -509,9 +509,10 @@ int main(int argc, char** argv) {
             const double age = now - it->second.t_enter;
             std::size_t b = 0;
             while (b + 1 < kAgeBins && age >= kAgeEdges[b]) ++b;
-            age_ratios[b].push_back(along(best->velocity, g));
+            const double ratio = along(best->velocity, g);
+            age_ratios[b].push_back(ratio);
             if ((g.centroid - simulator.true_state().p).head<2>().norm() < 4.0)
-              age_ratios[kAgeBins + b].push_back(along(best->velocity, g));
+              age_ratios[kAgeBins + b].push_back(ratio);
           }
           // The raw velocity observations (track-point displacement over d_t).
           for (const auto& tr : perc->tracker().tracks())

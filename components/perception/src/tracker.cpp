@@ -493,7 +493,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     tr.last_matched = t;
     tr.born = t;
     // early_velocity: a new track's first velocity observations come from its oldest
-    // sample once that is kf.maneuver_min_window old, as after a manoeuvre, not d_t.
+    // sample once that is early_velocity_min_window old, as after a manoeuvre, not d_t.
     if (p_.early_velocity) tr.t_maneuver = t;
     tr.cluster = k;
     if (c.observable) tr.push(sample_of(t, c));

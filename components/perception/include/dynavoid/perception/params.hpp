@@ -149,10 +149,10 @@ struct PerceptionParams {
   int s_c = 3;                  ///< consecutive static classifications that drop a track (Table 2)
   int dynamic_confirm = 6;      ///< consecutive dynamic classifications to become dynamic
   /// A new track's velocity observations start as after a manoeuvre: from its oldest
-  /// sample once that is kf.maneuver_min_window old (2 frames at 30 Hz), until d_t has
-  /// passed (extension): a mover's first velocity comes ~0.1 s earlier (crossing-20
-  /// detection delay p50 0.34 -> 0.23 s, 0.66 fewer collisions a world). false: the
-  /// first after 0.75 d_t.
+  /// sample once that is early_velocity_min_window old, until d_t has passed
+  /// (extension): a mover's first velocity comes ~0.1 s earlier (with 2 frames at 30
+  /// Hz: crossing-20 detection delay p50 0.34 -> 0.23 s, 0.66 fewer collisions a
+  /// world). false: the first after 0.75 d_t.
   bool early_velocity = true;
   /// s, with early_velocity: a new track's first velocity observation comes from a
   /// sample at least this old (kf.maneuver_min_window governs the manoeuvres' own):
