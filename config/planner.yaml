@@ -36,6 +36,12 @@ yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (exten
 yaw_scan_period_s: 1.2      # s, one sweep left, right and back (the bridge limits the yaw rate to 1 rad/s)
 unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static
 dynamic_margin_m: 0.15       # m, boxes of dynamic obstacles with a covariance (perceived, not the oracle's) widened horizontally by this on top of r_safe (extension); 0: off. crossing-20 pipeline loop (planner_sim_loop --pipeline), seeds 181-220: 1.77 -> 1.27 collisions a world (-0.50 +- 0.31)
+velocity_margin_sigmas: 2.0  # a perceived mover's velocity is taken as known to within a horizontal disc of this many s.d. of its filter's
+                            # horizontal velocity; its forbidden pyramid is widened by that disc (each side plane moved out by the radius)
+                            # (extension); 0: off (the paper). crossing-20 pipeline (scripts/compare.py flights), paired: seeds 501-620
+                            # 1.175 -> 0.925 collisions a world (-0.25 +- 0.15), held out 141-260 1.192 -> 0.958 (-0.23 +- 0.15), v_mean
+                            # -0.05 m/s; 4: -0.45 +- 0.12 (501-620) at v_mean -0.16 and one world unfinished in 400 s
+velocity_margin_max: 1.0    # m/s, bound on that radius (a new track's filter has s.d. up to 1 m/s)
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve

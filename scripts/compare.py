@@ -19,6 +19,8 @@ paired per seed: the mean difference, variant - baseline, with its standard erro
 
 --set applies to the variant only, --base-set to both (COMPONENT.key=value, as
 dynavoid-run --set). Without --set only the baseline is run and printed.
+--baseline FILE (flights) takes the baseline's lines from a kept base.txt or variant.txt
+instead of flying it again (halves the time; the file must come from the same code).
 --keep DIR writes every run's output line there; progress goes to stderr. Exit status: 0, 1 when a run failed
 (its error is printed), 2 on bad usage.
 """
@@ -213,16 +215,38 @@ def replay(args, variants):
         print(f"| {label} | " + " | ".join(cmp_cell(b[k], v[k]) for k in range(3)) + " |")
 
 
+def read_baseline(path, seeds):
+    """The lines of the given seeds from a kept base.txt / variant.txt ('seed=N ...').
+
+    Raises ValueError naming the first seed the file lacks."""
+    by_seed = {}
+    with open(path) as f:
+        for line in f:
+            head, _, rest = line.strip().partition(" ")
+            if head.startswith("seed="):
+                by_seed[int(head[5:])] = rest
+    missing = [s for s in seeds if s not in by_seed]
+    if missing:
+        raise ValueError(f"--baseline {path}: no line for seed {missing[0]}")
+    return [by_seed[s] for s in seeds]
+
+
 def flights(args, variants):
     exe = os.path.join(args.build, "bin", "planner_sim_loop")
     seeds = parse_seeds(args.seeds)
     mode = [] if args.oracle else ["--pipeline"]
+    kept = read_baseline(args.baseline, seeds) if args.baseline else None
+    run_variants = variants[1:] if kept else variants
     cmds = [[exe, args.scenario] + mode + REPEATABLE + ["--set", f"scenario.seed={s}"] + extra
-            for extra in variants for s in seeds]
+            for extra in run_variants for s in seeds]
     lines = run_all(args.jobs, cmds)
     n = len(seeds)
-    per = [lines[i * n:(i + 1) * n] for i in range(len(variants))]
+    per = [lines[i * n:(i + 1) * n] for i in range(len(run_variants))]
+    if kept:
+        per = [kept] + per
     for vi, ls in enumerate(per):
+        if kept and vi == 0:
+            continue
         keep(args, ["base.txt", "variant.txt"][vi], [f"seed={s} {l}" for s, l in zip(seeds, ls)])
     fields = [[parse_fields(l) for l in ls] for ls in per]
     two = len(variants) == 2
@@ -269,6 +293,9 @@ def main():
     ap.add_argument("--moving-seeds", default="7,101-105/106-111",
                     help="replay: crossing-20 seed groups of the moving camera, '/'-separated")
     ap.add_argument("--keep", metavar="DIR", help="write every run's output line to DIR")
+    ap.add_argument("--baseline", metavar="FILE",
+                    help="flights: the baseline's lines from a kept base.txt / variant.txt (same "
+                         "seeds, same code and --base-set), instead of flying it again")
     args = ap.parse_args()
     try:
         if args.jobs < 1:
@@ -278,7 +305,11 @@ def main():
             parse_seeds(g)
         base = sets_args(args.base_sets)
         variants = [base] + ([base + sets_args(args.sets)] if args.sets else [])
-    except ValueError as e:
+        if args.baseline and (args.what != "flights" or not args.sets):
+            raise ValueError("--baseline needs flights and a --set")
+        if args.baseline:
+            read_baseline(args.baseline, parse_seeds(args.seeds))
+    except (ValueError, OSError) as e:
         print(f"compare.py: {e}", file=sys.stderr)
         return 2
     exe = "bench_perception_scene" if args.what == "replay" else "planner_sim_loop"

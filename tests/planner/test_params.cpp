@@ -40,6 +40,8 @@ TEST(PlannerParams, InvalidValuesNameTheKey) {
       {[](PlannerParams& p) { p.solver.t_v_max = 0.01; }, "solver.t_v_max"},
       {[](PlannerParams& p) { p.frontend.yaw_step_deg = 0; }, "frontend.yaw_step_deg"},
       {[](PlannerParams& p) { p.obstacle_range_m = std::nan(""); }, "obstacle_range_m"},
+      {[](PlannerParams& p) { p.velocity_margin_sigmas = -1; }, "velocity_margin_sigmas"},
+      {[](PlannerParams& p) { p.velocity_margin_max = std::nan(""); }, "velocity_margin_max"},
   };
   for (const Case& c : cases) {
     PlannerParams p;
@@ -53,7 +55,7 @@ TEST(PlannerParams, InvalidValuesNameTheKey) {
 TEST(PlannerParams, ReadsEveryKeyFromYaml) {
   auto r = runtime::ParamReader::from_string(
       "mode: static\nv_max: 2.5\nj_max: 30\nsolver: {max_evaluations: 10}\n"
-      "frontend: {enabled: false, lookahead_m: 4}\n",
+      "frontend: {enabled: false, lookahead_m: 4}\nvelocity_margin_sigmas: 1.5\nvelocity_margin_max: 0.6\n",
       "test.yaml");
   PlannerParams p;
   read(r, p);
@@ -64,6 +66,8 @@ TEST(PlannerParams, ReadsEveryKeyFromYaml) {
   EXPECT_EQ(p.solver.max_evaluations, 10);
   EXPECT_FALSE(p.frontend.enabled);
   EXPECT_DOUBLE_EQ(p.frontend.lookahead_m, 4);
+  EXPECT_DOUBLE_EQ(p.velocity_margin_sigmas, 1.5);
+  EXPECT_DOUBLE_EQ(p.velocity_margin_max, 0.6);
   EXPECT_DOUBLE_EQ(p.a_max, 6.0);  // untouched default
 }
 
@@ -118,6 +122,9 @@ TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
   EXPECT_DOUBLE_EQ(sp.obstacle_memory_s, ds.obstacle_memory_s);
   EXPECT_DOUBLE_EQ(p.v_max, d.v_max);
   EXPECT_DOUBLE_EQ(p.blind_speed, d.blind_speed);
+  EXPECT_DOUBLE_EQ(p.dynamic_margin_m, d.dynamic_margin_m);
+  EXPECT_DOUBLE_EQ(p.velocity_margin_sigmas, d.velocity_margin_sigmas);
+  EXPECT_DOUBLE_EQ(p.velocity_margin_max, d.velocity_margin_max);
   EXPECT_EQ(p.transition_check, d.transition_check);
   EXPECT_DOUBLE_EQ(p.j_max, d.j_max);
   EXPECT_DOUBLE_EQ(p.collision_horizon_s, d.collision_horizon_s);

@@ -97,6 +97,50 @@ TEST(PlannerStep, DynamicMarginWidensOnlyPerceivedMovers) {
   EXPECT_NEAR(width(2).x(), 0.5, 1e-12);
 }
 
+TEST(PlannerStep, VelocityMarginFromTheMoversHorizontalVelocityCovariance) {
+  // GIVEN perceived movers whose [vx vy] covariance is [[0.04, 0.03], [0.03, 0.04]]
+  // (largest eigenvalue 0.07) and diag(0.25, 0.25) (a young track), the oracle's mover
+  // (no covariance) and a static obstacle with one; 2 standard deviations, at most 0.8
+  PlannerParams p = fixed_params();
+  p.velocity_margin_sigmas = 2;
+  p.velocity_margin_max = 0.8;
+  Planner planner(p);
+  ObstacleSet obs;
+  obs.stamp = 9.95;
+  Obstacle settled = obstacle(Vector3d(5, -3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0));
+  settled.covariance.diagonal().setConstant(0.01);
+  settled.covariance(3, 3) = settled.covariance(4, 4) = 0.04;
+  settled.covariance(3, 4) = settled.covariance(4, 3) = 0.03;
+  settled.covariance(5, 5) = 1.0;  // vertical: not counted
+  obs.obstacles.push_back(settled);
+  Obstacle young = obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, -1, 0));
+  young.covariance.diagonal().setConstant(0.25);
+  obs.obstacles.push_back(young);
+  obs.obstacles.push_back(obstacle(Vector3d(6, 0, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(1, 0, 0)));
+  Obstacle still = obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero());
+  still.covariance.diagonal().setConstant(0.25);
+  obs.obstacles.push_back(still);
+  planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2),
+               10.0, 0.0);
+  ASSERT_EQ(planner.prepared_obstacles().size(), 4u);
+  const auto margin = [&](int i) {
+    return planner.prepared_obstacles()[static_cast<std::size_t>(i)].velocity_margin;
+  };
+  // THEN the settled mover's margin is 2 sqrt(0.07), the young one's 2 x 0.5 = 1 bounded
+  // to 0.8, and neither the oracle's mover nor the static obstacle has one
+  EXPECT_NEAR(margin(0), 2 * std::sqrt(0.07), 1e-12);
+  EXPECT_NEAR(margin(1), 0.8, 1e-12);
+  EXPECT_EQ(margin(2), 0.0);
+  EXPECT_EQ(margin(3), 0.0);
+  // AND off (0 sigmas, the paper) none has one
+  PlannerParams off = fixed_params();
+  off.velocity_margin_sigmas = 0;
+  Planner paper(off);
+  paper.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2), 10.0,
+             0.0);
+  for (const auto& o : paper.prepared_obstacles()) EXPECT_EQ(o.velocity_margin, 0.0);
+}
+
 TEST(PlannerStep, StaleObstaclesBrakeToHover) {
   // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s, j_max 20
   PlannerParams p = fixed_params();

@@ -123,3 +123,50 @@ TEST(PlannerPyramid, DegenerateOrNonFiniteBoxIsInvalid) {
             ForbiddenPyramid::Kind::kInvalid);
   EXPECT_FALSE(p.violated(Vector3d(1, 1, 1), 10));
 }
+
+TEST(PlannerPyramid, VelocityMarginWidensThePyramidByTheDiscOfObstacleVelocities) {
+  // GIVEN the straight-ahead box, its obstacle velocity known to within 0.5 m/s
+  // horizontally (a disc of radius 0.5 about the estimate)
+  ForbiddenPyramid p;
+  const Vector3d r(0.30, 0.30, 0.30);
+  ASSERT_EQ(p.build(Vector3d::Zero(), Vector3d(4.5, -0.4, -1.1) - r, Vector3d(5.5, 0.4, 1.1) + r,
+                    1.0, 1, 0.5),
+            ForbiddenPyramid::Kind::kPyramid);
+  EXPECT_DOUBLE_EQ(p.velocity_margin(), 0.5);
+  // THEN the side plane y = x/6 (unit normal (-1, 6, 0)/sqrt(37), horizontal) moves out
+  // by 0.5: (-x + 6 y)/sqrt(37) = 0.5 crosses x = 3 at y = (3 + 0.5 sqrt(37)) / 6.
+  const double y_edge = (3 + 0.5 * std::sqrt(37.0)) / 6;
+  EXPECT_TRUE(p.contains(Vector3d(3, y_edge - 1e-6, 0)));
+  EXPECT_FALSE(p.contains(Vector3d(3, y_edge + 1e-6, 0)));
+  // AND a velocity of the paper's pyramid's edge (y = 0.5) is now forbidden: an obstacle
+  // velocity 0.5 m/s off the estimate puts it on the box
+  ForbiddenPyramid exact;
+  ASSERT_EQ(exact.build(Vector3d::Zero(), Vector3d(4.5, -0.4, -1.1) - r, Vector3d(5.5, 0.4, 1.1) + r),
+            ForbiddenPyramid::Kind::kPyramid);
+  EXPECT_FALSE(exact.contains(Vector3d(3, 0.51, 0)));
+  EXPECT_TRUE(p.contains(Vector3d(3, 0.51, 0)));
+  // AND the plane z = x/3 (unit normal (-1, 0, 3)/sqrt(10), horizontal part 1/sqrt(10))
+  // moves out by only 0.5/sqrt(10), the disc being horizontal: (-x + 3 z)/sqrt(10) =
+  // 0.5/sqrt(10) crosses x = 3 at z = 3.5/3.
+  const double z_edge = 3.5 / 3;
+  EXPECT_TRUE(p.contains(Vector3d(3, 0, z_edge - 1e-6)));
+  EXPECT_FALSE(p.contains(Vector3d(3, 0, z_edge + 1e-6)));
+  // AND the horizon: holding station (v_rel = 0) is inside the widened pyramid, and
+  // violated when 0.5 m/s toward the vehicle reaches the near face (4.2 m) in time
+  EXPECT_TRUE(p.contains(Vector3d::Zero()));
+  EXPECT_FALSE(p.violated(Vector3d::Zero(), 3.0));  // 1.5 m < 4.2 m
+  EXPECT_TRUE(p.violated(Vector3d::Zero(), 9.0));   // 4.5 m >= 4.2 m
+  EXPECT_FALSE(exact.violated(Vector3d::Zero(), 9.0));
+  // AND every proposal lies just outside the widened pyramid at its plane's distance
+  std::array<PyramidProposal, 4> props;
+  ASSERT_EQ(p.proposals(Vector3d(3, 0, 0), props), 4);
+  for (const auto& pr : props) {
+    EXPECT_FALSE(p.contains(pr.v_rel));
+    EXPECT_NEAR((pr.v_rel - Vector3d(3, 0, 0)).norm(), pr.cost, 1e-5);
+  }
+  const double cost_y = (3 / std::sqrt(37.0)) + 0.5;  // the exact plane's distance + the margin
+  int n_y = 0;
+  for (const auto& pr : props)
+    if (std::abs(pr.cost - cost_y) < 1e-9) ++n_y;
+  EXPECT_EQ(n_y, 2);
+}

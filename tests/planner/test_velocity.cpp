@@ -325,3 +325,24 @@ TEST(PlannerVelocity, TransitionCheckKeepsDesiredVelocityWhenItsWayIsClear) {
   EXPECT_TRUE(r.transition_clear);
   EXPECT_EQ(r.transition_rejected, 0);
 }
+
+TEST(PlannerVelocity, VelocityMarginKeepsClearOfAMoverWhoseVelocityIsUncertain) {
+  // GIVEN the box of SingleStaticBoxChoosesMinimalCostSide made a mover of (near) zero
+  // velocity, and no lag iteration
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  params.transition_check = false;
+  VelocityPlanner vp(params);
+  std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1), Vector3d(0, 1e-9, 0))};
+  const auto exact = vp.plan(input(obs));
+  ASSERT_EQ(exact.status, VelocityStatus::kAvoiding);
+  // WHEN its velocity is known only to within 0.5 m/s
+  obs[0].velocity_margin = 0.5;
+  const auto r = vp.plan(input(obs));
+  // THEN the chosen velocity is the y-side plane's projection moved out by 0.5 (cost
+  // 3/sqrt(37) + 0.5): 0.5 m/s farther from the exact pyramid's side
+  EXPECT_EQ(r.status, VelocityStatus::kAvoiding);
+  EXPECT_NEAR(r.cost, 3.0 / std::sqrt(37.0) + 0.5, 1e-5);
+  const Vector3d n = Vector3d(-1, r.v_des.y() > 0 ? 6 : -6, 0).normalized();
+  EXPECT_NEAR(n.dot(r.v_des) - n.dot(exact.v_des), 0.5, 1e-5);
+}

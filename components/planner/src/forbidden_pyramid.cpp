@@ -13,9 +13,13 @@ constexpr double kPush = 1e-6;  // proposals sit this far outside their plane, m
 ForbiddenPyramid::Kind ForbiddenPyramid::build(const Eigen::Vector3d& apex,
                                                const Eigen::Vector3d& box_min,
                                                const Eigen::Vector3d& box_max,
-                                               double escape_speed, int escape_faces) {
+                                               double escape_speed, int escape_faces,
+                                               double velocity_margin) {
   apex_ = apex;
   escape_speed_ = escape_speed;
+  margin_ = std::isfinite(velocity_margin) ? std::max(0.0, velocity_margin) : 0.0;
+  shift_.fill(0);
+  f_shift_ = 0;
   kind_ = Kind::kInvalid;
   if (!apex.allFinite() || !box_min.allFinite() || !box_max.allFinite()) return kind_;
   if ((box_max - box_min).minCoeff() <= 0) return kind_;
@@ -91,7 +95,9 @@ ForbiddenPyramid::Kind ForbiddenPyramid::build(const Eigen::Vector3d& apex,
     C_[i] = C;
     n_[i] = C.normalized();
     cd_[i] = -C.dot(apex);  // eq. 13
+    shift_[i] = margin_ * n_[i].head<2>().norm();
   }
+  f_shift_ = margin_ * f_.head<2>().norm();
   kind_ = Kind::kPyramid;
   return kind_;
 }
@@ -100,7 +106,7 @@ bool ForbiddenPyramid::contains(const Eigen::Vector3d& v_rel) const {
   switch (kind_) {
     case Kind::kPyramid:
       for (int i = 0; i < 4; ++i)
-        if (n_[i].dot(v_rel) >= -1e-9) return false;
+        if (n_[i].dot(v_rel) - shift_[i] >= -1e-9) return false;
       return true;
     case Kind::kInside:
       for (int i = 0; i < n_exits_; ++i)
@@ -114,7 +120,7 @@ bool ForbiddenPyramid::contains(const Eigen::Vector3d& v_rel) const {
 bool ForbiddenPyramid::violated(const Eigen::Vector3d& v_rel, double horizon_s) const {
   if (!contains(v_rel)) return false;
   if (kind_ == Kind::kInside) return true;
-  return v_rel.dot(f_) * horizon_s >= near_depth_;
+  return (v_rel.dot(f_) + f_shift_) * horizon_s >= near_depth_;
 }
 
 int ForbiddenPyramid::proposals(const Eigen::Vector3d& v_rel,
@@ -131,8 +137,9 @@ int ForbiddenPyramid::proposals(const Eigen::Vector3d& v_rel,
   if (kind_ != Kind::kPyramid) return 0;
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector3d& C = C_[i];
-    const double s = C.dot(v_rel + apex_) + cd_[i];  // C^p (v_rel + p̂_n)^T + c^p_d
     const double cn = C.norm();
+    // C^p (v_rel + p̂_n)^T + c^p_d, less the plane's outward move by the margin
+    const double s = C.dot(v_rel + apex_) + cd_[i] - shift_[i] * cn;
     out[i].cost = std::abs(s) / cn;                          // eq. 14
     out[i].v_rel = v_rel - C * (s / (cn * cn)) + n_[i] * kPush;  // eq. 15 (+ push)
   }

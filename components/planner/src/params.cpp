@@ -39,6 +39,8 @@ Validation PlannerParams::validate() const {
           require_non_negative("view_half_angle_deg", view_half_angle_deg),
           require_non_negative("blind_speed", blind_speed),
           require_non_negative("dynamic_margin_m", dynamic_margin_m),
+          require_range("velocity_margin_sigmas", velocity_margin_sigmas, 0.0, 10.0),
+          require_range("velocity_margin_max", velocity_margin_max, 0.0, 10.0),
           require_non_negative("yaw_scan_deg", yaw_scan_deg),
           require_positive("yaw_scan_period_s", yaw_scan_period_s),
       }))
@@ -110,6 +112,8 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("view_half_angle_deg", p.view_half_angle_deg);
   r.get("blind_speed", p.blind_speed);
   r.get("dynamic_margin_m", p.dynamic_margin_m);
+  r.get("velocity_margin_sigmas", p.velocity_margin_sigmas);
+  r.get("velocity_margin_max", p.velocity_margin_max);
   r.get("yaw_scan_deg", p.yaw_scan_deg);
   r.get("yaw_scan_period_s", p.yaw_scan_period_s);
   r.get("unknown_with_velocity_dynamic", p.unknown_with_velocity_dynamic);

@@ -174,6 +174,14 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
       po.box_min -= m;
       po.box_max += m;
     }
+    if (po.dynamic && params_.velocity_margin_sigmas > 0 && o.covariance.allFinite()) {
+      // The filter's horizontal velocity uncertainty: the largest eigenvalue of [vx vy].
+      const double a = o.covariance(3, 3), b = o.covariance(4, 4), c = o.covariance(3, 4);
+      const double lambda = 0.5 * (a + b) + std::sqrt(0.25 * (a - b) * (a - b) + c * c);
+      if (lambda > 0)
+        po.velocity_margin =
+            std::min(params_.velocity_margin_max, params_.velocity_margin_sigmas * std::sqrt(lambda));
+    }
     const double dist = (start.p.cwiseMax(po.box_min).cwiseMin(po.box_max) - start.p).norm();
     if (dist > params_.obstacle_range_m) {
       ++r.obstacles_out_of_range;

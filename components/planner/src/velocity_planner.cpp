@@ -59,7 +59,7 @@ void VelocityPlanner::build_pyramids(std::vector<ForbiddenPyramid>& out,
     const PlannerObstacle& o = obs_[order_[k]];
     const Eigen::Vector3d d_obs = displacement_eq18(vobs_[k], t_shift);  // eq. 18
     out[k].build(apex, o.box_min - inflate + d_obs, o.box_max + inflate + d_obs,
-                 params_.escape_speed, params_.escape_faces);
+                 params_.escape_speed, params_.escape_faces, o.velocity_margin);
   }
 }
 
@@ -99,12 +99,15 @@ double VelocityPlanner::transition_contact(const MotionPrimitive& tr, int active
   for (int k = 0; k < active; ++k) {
     if (base_[k].kind() != ForbiddenPyramid::Kind::kPyramid) continue;
     // Out of reach: the box, moving at most |v_obs| T, cannot meet the path.
-    if (dist_[order_[k]] > reach + vobs_[k].norm() * T) continue;
+    if (dist_[order_[k]] > reach + (vobs_[k].norm() + base_[k].velocity_margin()) * T) continue;
     for (int i = 0; i < steps; ++i) {
       const double t = T * (i + 1) / steps;
       if (!(t < first)) break;
       const Eigen::Vector3d q = apex_ + path_[i] - vobs_[k] * t;  // the box moved on by v_obs t
-      if ((q.array() > lo_[k].array()).all() && (q.array() < hi_[k].array()).all()) {
+      // ... and grown by how far the velocity's uncertainty may have taken it
+      const double g = base_[k].velocity_margin() * t;
+      const Eigen::Vector3d grow(g, g, 0);
+      if ((q.array() > (lo_[k] - grow).array()).all() && (q.array() < (hi_[k] + grow).array()).all()) {
         first = t;
         break;
       }

@@ -20,6 +20,13 @@
 // within the horizon: (v_rel . f) * horizon >= d_near. Farther-in-time encounters are
 // ignored (they are re-checked every step).
 //
+// Velocity uncertainty (extension): when the obstacle's velocity is known only to within
+// a horizontal disc of radius delta (m/s) about v_obs, a relative velocity is in collision
+// when some velocity in the disc puts it in the pyramid: the pyramid's Minkowski sum with
+// the disc. Each side plane moves outward by delta |n_xy| (the disc's support along its
+// unit normal n), and the horizon test takes (v_rel . f + delta |f_xy|). delta = 0 is the
+// paper's pyramid.
+//
 // When the apex is already inside the inflated box there is no pyramid: the obstacle
 // becomes an "escape" constraint along the exit normal n_e of the nearest face:
 // v_rel is violating unless v_rel . n_e >= escape_speed, and the single proposal sets
@@ -50,17 +57,22 @@ class ForbiddenPyramid {
   /// a degenerate or non-finite box.
   /// escape_faces (1-4): how many of the nearest faces an escape may leave by (faces no
   /// deeper than twice the least penetration + 0.1 m); 1 = the least-penetration face.
+  /// velocity_margin (m/s, >= 0): the radius of the horizontal disc of obstacle
+  /// velocities (see the file comment); 0: the paper's pyramid. No effect on kInside.
   Kind build(const Eigen::Vector3d& apex, const Eigen::Vector3d& box_min,
-             const Eigen::Vector3d& box_max, double escape_speed = 1.0, int escape_faces = 1);
+             const Eigen::Vector3d& box_max, double escape_speed = 1.0, int escape_faces = 1,
+             double velocity_margin = 0);
 
-  /// True when v_rel lies strictly inside all 4 side planes (kPyramid), or does not
+  /// True when v_rel lies strictly inside all 4 side planes (kPyramid; each moved out by
+  /// the velocity margin's share, see the file comment), or does not
   /// leave the box fast enough (kInside). No time horizon.
   bool contains(const Eigen::Vector3d& v_rel) const;
 
   /// Collision check with the time horizon (see the file comment).
   bool violated(const Eigen::Vector3d& v_rel, double horizon_s) const;
 
-  /// Eq. 12-15: the projections of v_rel onto the 4 side planes (kPyramid, returns 4)
+  /// Eq. 12-15: the projections of v_rel onto the 4 side planes (kPyramid, returns 4; onto
+  /// the planes moved out by the velocity margin's share)
   /// or one escape proposal per allowed exit face (kInside, returns 1-4). Proposals lie a hair (1e-6 m/s)
   /// outside their plane so that they test as safe for this pyramid.
   int proposals(const Eigen::Vector3d& v_rel, std::array<PyramidProposal, 4>& out) const;
@@ -75,6 +87,7 @@ class ForbiddenPyramid {
   double plane_offset(int i) const { return cd_[i]; }
   const Eigen::Vector3d& forward() const { return f_; }
   double near_depth() const { return near_depth_; }
+  double velocity_margin() const { return margin_; }
   const Eigen::Vector3d& exit_normal() const { return exit_n_; }
 
  private:
@@ -85,6 +98,9 @@ class ForbiddenPyramid {
   std::array<Eigen::Vector3d, 4> C_{};   // eq. 12, outward
   std::array<Eigen::Vector3d, 4> n_{};   // unit outward normals
   std::array<double, 4> cd_{};           // eq. 13
+  std::array<double, 4> shift_{};        // velocity margin x |n_xy|, m/s, per side
+  double f_shift_ = 0;                   // velocity margin x |f_xy|, m/s
+  double margin_ = 0;
   double near_depth_ = 0;
   Eigen::Vector3d exit_n_ = Eigen::Vector3d::Zero();   // least-penetration face
   std::array<Eigen::Vector3d, 4> exits_{};             // allowed exit faces, nearest first

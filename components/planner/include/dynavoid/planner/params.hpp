@@ -104,6 +104,14 @@ struct PlannerParams {
   /// estimate; the sim's oracle reports none) are widened horizontally by this on top
   /// of r_safe (extension). 0: off.
   double dynamic_margin_m = 0.15;
+  /// The velocity of a dynamic obstacle that comes with a covariance (perceived) is
+  /// taken as known to within a horizontal disc of radius this many standard deviations
+  /// of its horizontal velocity (the square root of the largest eigenvalue of the
+  /// covariance's [vx vy] block), at most velocity_margin_max; its pyramid is widened
+  /// by that disc (ForbiddenPyramid; extension). A young track's velocity is the most
+  /// uncertain, and its filter says so. 0: off (the paper).
+  double velocity_margin_sigmas = 2.0;
+  double velocity_margin_max = 1.0;  ///< m/s, bound on that radius
   SolverParams solver;
   FrontEndParams frontend;
 

@@ -20,6 +20,9 @@ struct PlannerObstacle {
   Eigen::Vector3d box_max = Eigen::Vector3d::Zero();   ///< E, m
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< v_obs, m/s (0: static)
   bool dynamic = false;                                ///< false: treated as static
+  /// m/s, radius of the horizontal disc the true velocity lies in about `velocity`
+  /// (its uncertainty, ForbiddenPyramid); 0: exact (the paper)
+  double velocity_margin = 0;
   std::uint32_t id = 0;                                ///< track id (diagnostics)
 };
 
