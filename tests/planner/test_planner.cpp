@@ -28,6 +28,15 @@ Obstacle obstacle(const Vector3d& c, const Vector3d& half, const Vector3d& v) {
   o.aabb_max = c + half;
   return o;
 }
+Obstacle with_covariance(Obstacle o, double diagonal) {
+  o.covariance.diagonal().setConstant(diagonal);
+  return o;
+}
+// One step from (0, 0, 1.2) at 2 m/s along x toward (20, 0, 1.2), obstacles of now.
+void step_from_origin(Planner& planner, const ObstacleSet& obs) {
+  planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2), 10.0,
+               0.0);
+}
 PlannerParams fixed_params() {
   PlannerParams p;
   p.t_pl_fixed_s = 0.0;
@@ -76,14 +85,11 @@ TEST(PlannerStep, DynamicMarginWidensOnlyPerceivedMovers) {
   ObstacleSet obs;
   obs.stamp = 9.95;
   obs.obstacles.push_back(obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0)));
-  Obstacle perceived = obstacle(Vector3d(5, -3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0));
-  perceived.covariance.diagonal().setConstant(0.01);
-  obs.obstacles.push_back(perceived);
-  Obstacle still = obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero());
-  still.covariance.diagonal().setConstant(0.01);
-  obs.obstacles.push_back(still);
-  planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2),
-               10.0, 0.0);
+  obs.obstacles.push_back(
+      with_covariance(obstacle(Vector3d(5, -3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0)), 0.01));
+  obs.obstacles.push_back(
+      with_covariance(obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero()), 0.01));
+  step_from_origin(planner, obs);
   ASSERT_EQ(planner.prepared_obstacles().size(), 3u);
   const auto width = [&](int i) {
     return planner.prepared_obstacles()[static_cast<std::size_t>(i)].box_max -
@@ -107,21 +113,18 @@ TEST(PlannerStep, VelocityMarginFromTheMoversHorizontalVelocityCovariance) {
   Planner planner(p);
   ObstacleSet obs;
   obs.stamp = 9.95;
-  Obstacle settled = obstacle(Vector3d(5, -3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0));
-  settled.covariance.diagonal().setConstant(0.01);
+  Obstacle settled =
+      with_covariance(obstacle(Vector3d(5, -3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 1, 0)), 0.01);
   settled.covariance(3, 3) = settled.covariance(4, 4) = 0.04;
   settled.covariance(3, 4) = settled.covariance(4, 3) = 0.03;
   settled.covariance(5, 5) = 1.0;  // vertical: not counted
   obs.obstacles.push_back(settled);
-  Obstacle young = obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, -1, 0));
-  young.covariance.diagonal().setConstant(0.25);
-  obs.obstacles.push_back(young);
+  obs.obstacles.push_back(
+      with_covariance(obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(0, -1, 0)), 0.25));
   obs.obstacles.push_back(obstacle(Vector3d(6, 0, 1), Vector3d(0.25, 0.25, 0.9), Vector3d(1, 0, 0)));
-  Obstacle still = obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero());
-  still.covariance.diagonal().setConstant(0.25);
-  obs.obstacles.push_back(still);
-  planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2),
-               10.0, 0.0);
+  obs.obstacles.push_back(
+      with_covariance(obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero()), 0.25));
+  step_from_origin(planner, obs);
   ASSERT_EQ(planner.prepared_obstacles().size(), 4u);
   const auto margin = [&](int i) {
     return planner.prepared_obstacles()[static_cast<std::size_t>(i)].velocity_margin;
@@ -136,8 +139,7 @@ TEST(PlannerStep, VelocityMarginFromTheMoversHorizontalVelocityCovariance) {
   PlannerParams off = fixed_params();
   off.velocity_margin_sigmas = 0;
   Planner paper(off);
-  paper.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), 9.95), obs, Vector3d(20, 0, 1.2), 10.0,
-             0.0);
+  step_from_origin(paper, obs);
   for (const auto& o : paper.prepared_obstacles()) EXPECT_EQ(o.velocity_margin, 0.0);
 }
 
