@@ -20,7 +20,9 @@ double p99(const std::vector<double>& v) {
 }
 
 // n obstacles in the 8 m in front of the vehicle: half of them crossers, half static.
-ObstacleSet make_world(int n, unsigned seed) {
+// perceived: the crossers carry a covariance as perception reports them (velocity s.d.
+// 0.1 m/s, every other one 0.37, a young track): the velocity margin applies.
+ObstacleSet make_world(int n, unsigned seed, bool perceived = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(1.5, 8.0), uy(-3.0, 3.0), us(-3.0, 3.0);
   ObstacleSet set;
@@ -35,19 +37,23 @@ ObstacleSet make_world(int n, unsigned seed) {
     const Vector3d half(0.25, 0.25, 0.9);
     o.aabb_min = o.position - half;
     o.aabb_max = o.position + half;
+    if (perceived && dyn) {
+      o.covariance.diagonal() << 0.005, 0.005, 0.005, 0.01, 0.01, 0.01;
+      if (i % 4 == 0) o.covariance(3, 3) = o.covariance(4, 4) = 0.14;
+    }
     set.obstacles.push_back(o);
   }
   return set;
 }
 
-void run_planner_step(benchmark::State& state, bool transition_check) {
+void run_planner_step(benchmark::State& state, bool transition_check, bool perceived = false) {
   const int n = static_cast<int>(state.range(0));
   PlannerParams params;
   params.t_pl_fixed_s = 0.0;
   params.transition_check = transition_check;
   Planner planner(params);
   std::vector<ObstacleSet> worlds;
-  for (unsigned s = 0; s < 16; ++s) worlds.push_back(make_world(n, s + 1));
+  for (unsigned s = 0; s < 16; ++s) worlds.push_back(make_world(n, s + 1, perceived));
   VehicleState vs;
   vs.stamp = 10.0;
   vs.p = Vector3d(0, 0, 1.2);
@@ -78,6 +84,13 @@ void run_planner_step(benchmark::State& state, bool transition_check) {
 }
 void BM_PlannerStep(benchmark::State& state) { run_planner_step(state, true); }
 BENCHMARK(BM_PlannerStep)
+    ->Arg(5)->Arg(20)->Arg(50)->Arg(100)
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("p99", p99);
+// The same worlds as perception reports them: the movers' velocity margin
+// (planner.velocity_margin_sigmas) applies; BM_PlannerStep is its baseline.
+void BM_PlannerStepPerceived(benchmark::State& state) { run_planner_step(state, true, true); }
+BENCHMARK(BM_PlannerStepPerceived)
     ->Arg(5)->Arg(20)->Arg(50)->Arg(100)
     ->Unit(benchmark::kMicrosecond)
     ->ComputeStatistics("p99", p99);
