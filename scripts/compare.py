@@ -235,19 +235,16 @@ def flights(args, variants):
     exe = os.path.join(args.build, "bin", "planner_sim_loop")
     seeds = parse_seeds(args.seeds)
     mode = [] if args.oracle else ["--pipeline"]
-    kept = read_baseline(args.baseline, seeds) if args.baseline else None
-    run_variants = variants[1:] if kept else variants
+    kept = [args.kept] if args.kept else []  # the baseline, read from --baseline
+    names = ["base.txt", "variant.txt"][len(kept):len(variants)]
     cmds = [[exe, args.scenario] + mode + REPEATABLE + ["--set", f"scenario.seed={s}"] + extra
-            for extra in run_variants for s in seeds]
+            for extra in variants[len(kept):] for s in seeds]
     lines = run_all(args.jobs, cmds)
     n = len(seeds)
-    per = [lines[i * n:(i + 1) * n] for i in range(len(run_variants))]
-    if kept:
-        per = [kept] + per
-    for vi, ls in enumerate(per):
-        if kept and vi == 0:
-            continue
-        keep(args, ["base.txt", "variant.txt"][vi], [f"seed={s} {l}" for s, l in zip(seeds, ls)])
+    ran = [lines[i * n:(i + 1) * n] for i in range(len(names))]
+    for name, ls in zip(names, ran):
+        keep(args, name, [f"seed={s} {l}" for s, l in zip(seeds, ls)])
+    per = kept + ran
     fields = [[parse_fields(l) for l in ls] for ls in per]
     two = len(variants) == 2
     print(f"{n} worlds of {os.path.basename(args.scenario)}, seeds {args.seeds}, "
@@ -307,8 +304,7 @@ def main():
         variants = [base] + ([base + sets_args(args.sets)] if args.sets else [])
         if args.baseline and (args.what != "flights" or not args.sets):
             raise ValueError("--baseline needs flights and a --set")
-        if args.baseline:
-            read_baseline(args.baseline, parse_seeds(args.seeds))
+        args.kept = read_baseline(args.baseline, parse_seeds(args.seeds)) if args.baseline else None
     except (ValueError, OSError) as e:
         print(f"compare.py: {e}", file=sys.stderr)
         return 2

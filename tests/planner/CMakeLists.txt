@@ -53,5 +53,12 @@ if(Python3_Interpreter_FOUND)
     add_test(NAME Compare.flights_smoke
              COMMAND sh -c "out=$(${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/compare.py flights --build $<TARGET_FILE_DIR:planner_sim_loop>/.. --scenario config/scenarios/smoke.yaml --oracle --seeds 1-3 --jobs 1 --set planner.v_max=1.5 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 0 ] && echo \"$out\" | grep -q '^3 worlds of smoke.yaml' && echo \"$out\" | grep -q '^| collisions a world | 0.000 | 0.000 | +0.000 ± 0.000 |' && echo \"$out\" | grep -q '^| completed | 3 of 3 | 3 of 3 |' && echo \"$out\" | grep -Eq '^\\| v_mean \\(m/s\\) \\| [0-9.]+ \\| [0-9.]+ \\| -[0-9.]+ ± '")
     set_tests_properties(Compare.flights_smoke PROPERTIES TIMEOUT 120)
+    # --baseline: the baseline read from a kept base.txt gives the same table as flown,
+    # and it is the file's (collisions edited to 4 a world show in the baseline column).
+    set(_cmp "${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/compare.py flights --build $<TARGET_FILE_DIR:planner_sim_loop>/.. --scenario config/scenarios/smoke.yaml --oracle --seeds 1-2 --jobs 1 --set planner.v_max=1.5")
+    set(_dir "${CMAKE_CURRENT_BINARY_DIR}/compare_baseline")
+    add_test(NAME Compare.flights_baseline_file
+             COMMAND sh -c "rm -rf ${_dir} && a=$(${_cmp} --keep ${_dir} 2>/dev/null) && b=$(${_cmp} --baseline ${_dir}/base.txt 2>/dev/null) && echo \"$b\" && [ -s ${_dir}/base.txt ] && [ \"$a\" = \"$b\" ] && sed 's/ collisions=0 / collisions=4 /' ${_dir}/base.txt > ${_dir}/edited.txt && c=$(${_cmp} --baseline ${_dir}/edited.txt 2>/dev/null) && echo \"$c\" && echo \"$c\" | grep -q '^| collisions a world | 4.000 | 0.000 | -4.000 ± 0.000 |'")
+    set_tests_properties(Compare.flights_baseline_file PROPERTIES TIMEOUT 120)
   endif()
 endif()
