@@ -23,6 +23,8 @@ escape_faces: 4              # an escape may leave by any of the 4 nearest faces
 z_min: 0.6                  # m, altitude band: proposals whose transition (eq. 16-17) or horizon goes below are rejected
 z_max: 1.0e9                # m, ... above (extension; no ceiling by default: 3.0 gave more collisions in crossing-20)
 band_desired_velocity: true   # v'_des too is lifted (same speed) until its transition stays in the band (extension): crossing-20 oracle, 60 worlds, ground counted: 6.8 collisions a world and 0 unfinished, against 11.0 and 14
+                              # it also limits the descent to about (z - z_min) / (3 s - t_v), which keeps the vehicle above crossers it climbed over;
+                              # ending the drift at the waypoint instead: crossing-20 pipeline (seeds 501-620) 0.925 -> 1.450 collisions a world, v_mean 1.98 -> 2.34
 proposals_from_current: true  # also project the current relative velocity v̂_n - v_obs (the paper's v_rel)
 current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_des| (eq. 14 from the current velocity)
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates

@@ -301,3 +301,30 @@ TEST(PlannerStep, FrontEndRoutesAroundAStaticWall) {
   EXPECT_LT(r.waypoint.y(), -1.0);
   EXPECT_TRUE(r.safe);
 }
+
+TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
+  // GIVEN a vehicle at rest facing +x (identity attitude), no obstacle
+  Planner planner(fixed_params());  // blind_speed 0.15, view_half_angle_deg 42.6, v_max 3.5
+  ObstacleSet none;
+  const auto v_prime = [&](double now, const Vector3d& goal) {
+    none.stamp = now;
+    return planner.step(state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), now), none, goal, now, 0.0)
+        .v_des_prime;
+  };
+  // THEN with the goal 20 m behind, or 45 deg off the heading, |v'_des| is the cap, aimed at the goal
+  const Vector3d behind = v_prime(10.0, Vector3d(-20, 0, 1.2));
+  EXPECT_NEAR(behind.norm(), 0.15, 1e-12);
+  EXPECT_NEAR(behind.x(), -0.15, 1e-12);
+  EXPECT_NEAR(v_prime(10.02, Vector3d(10, 10, 1.2)).norm(), 0.15, 1e-12);
+  // AND at 40 deg off (inside the 42.6 deg half-FOV) or ahead, v_max
+  EXPECT_NEAR(v_prime(10.04, Vector3d(20 * std::cos(0.698), 20 * std::sin(0.698), 1.2)).norm(), 3.5, 1e-12);
+  EXPECT_NEAR(v_prime(10.06, Vector3d(20, 0, 1.2)).norm(), 3.5, 1e-12);
+  // AND with the cap off, v_max behind too
+  PlannerParams off = fixed_params();
+  off.blind_speed = 0;
+  Planner uncapped(off);
+  none.stamp = 10.0;
+  EXPECT_NEAR(uncapped.step(state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), 10.0), none, Vector3d(-20, 0, 1.2), 10.0, 0.0)
+                  .v_des_prime.norm(),
+              3.5, 1e-12);
+}
