@@ -42,6 +42,9 @@ TEST(PlannerParams, InvalidValuesNameTheKey) {
       {[](PlannerParams& p) { p.obstacle_range_m = std::nan(""); }, "obstacle_range_m"},
       {[](PlannerParams& p) { p.velocity_margin_sigmas = -1; }, "velocity_margin_sigmas"},
       {[](PlannerParams& p) { p.velocity_margin_max = std::nan(""); }, "velocity_margin_max"},
+      {[](PlannerParams& p) { p.look_deg = -5; }, "look_deg"},
+      {[](PlannerParams& p) { p.look_rate = 0; }, "look_rate"},
+      {[](PlannerParams& p) { p.look_min_blind_s = std::nan(""); }, "look_min_blind_s"},
   };
   for (const Case& c : cases) {
     PlannerParams p;
@@ -55,7 +58,8 @@ TEST(PlannerParams, InvalidValuesNameTheKey) {
 TEST(PlannerParams, ReadsEveryKeyFromYaml) {
   auto r = runtime::ParamReader::from_string(
       "mode: static\nv_max: 2.5\nj_max: 30\nsolver: {max_evaluations: 10}\n"
-      "frontend: {enabled: false, lookahead_m: 4}\nvelocity_margin_sigmas: 1.5\nvelocity_margin_max: 0.6\n",
+      "frontend: {enabled: false, lookahead_m: 4}\nvelocity_margin_sigmas: 1.5\nvelocity_margin_max: 0.6\n"
+      "look_deg: 45\nlook_rate: 0.8\nlook_min_blind_s: 1.5\n",
       "test.yaml");
   PlannerParams p;
   read(r, p);
@@ -68,6 +72,9 @@ TEST(PlannerParams, ReadsEveryKeyFromYaml) {
   EXPECT_DOUBLE_EQ(p.frontend.lookahead_m, 4);
   EXPECT_DOUBLE_EQ(p.velocity_margin_sigmas, 1.5);
   EXPECT_DOUBLE_EQ(p.velocity_margin_max, 0.6);
+  EXPECT_DOUBLE_EQ(p.look_deg, 45);
+  EXPECT_DOUBLE_EQ(p.look_rate, 0.8);
+  EXPECT_DOUBLE_EQ(p.look_min_blind_s, 1.5);
   EXPECT_DOUBLE_EQ(p.a_max, 6.0);  // untouched default
 }
 
@@ -125,6 +132,9 @@ TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
   EXPECT_DOUBLE_EQ(p.dynamic_margin_m, d.dynamic_margin_m);
   EXPECT_DOUBLE_EQ(p.velocity_margin_sigmas, d.velocity_margin_sigmas);
   EXPECT_DOUBLE_EQ(p.velocity_margin_max, d.velocity_margin_max);
+  EXPECT_DOUBLE_EQ(p.look_deg, d.look_deg);
+  EXPECT_DOUBLE_EQ(p.look_rate, d.look_rate);
+  EXPECT_DOUBLE_EQ(p.look_min_blind_s, d.look_min_blind_s);
   EXPECT_EQ(p.transition_check, d.transition_check);
   EXPECT_DOUBLE_EQ(p.j_max, d.j_max);
   EXPECT_DOUBLE_EQ(p.collision_horizon_s, d.collision_horizon_s);

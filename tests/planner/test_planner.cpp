@@ -328,3 +328,60 @@ TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
                   .v_des_prime.norm(),
               3.5, 1e-12);
 }
+
+TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayToTheUnsweptSide) {
+  // GIVEN a vehicle at rest with its goal behind it, a little to the left (+y): the
+  // blind turn is counter-clockwise and sweeps the left side
+  PlannerParams p = fixed_params();  // blind_speed 0.15, v_max 3.5
+  p.look_deg = 30;                   // look_rate 1 rad/s: 0.5236 s out, as long back
+  p.look_min_blind_s = 1.0;
+  p.yaw_scan_deg = 0;
+  Planner planner(p);
+  ObstacleSet none;
+  const Vector3d goal(-20, 1, 1.2);
+  const double way = std::atan2(1.0, -20.0);  // 177.1 deg
+  const auto at = [&](double now, double heading) {
+    none.stamp = now;
+    VehicleState s = state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), now);
+    s.q = Eigen::Quaterniond(Eigen::AngleAxisd(heading, Vector3d::UnitZ()));
+    return planner.step(s, none, goal, now, 0.0);
+  };
+  EXPECT_NEAR(at(10.0, 0.0).v_des_prime.norm(), 0.15, 1e-12);  // blind
+  EXPECT_NEAR(at(10.8, 1.6).v_des_prime.norm(), 0.15, 1e-12);  // still blind
+  // WHEN the way comes into view 1.5 s later
+  const double t_look = 2 * 30 * M_PI / 180.0;  // 1.047 s
+  const PlanResult first = at(11.5, way - 0.1);
+  // THEN the look starts: speed held at the blind cap, the heading aimed at the way
+  EXPECT_NEAR(first.v_des_prime.norm(), 0.15, 1e-12);
+  EXPECT_NEAR(std::remainder(first.primitive.yaw - way, 2 * M_PI), 0, 1e-9);
+  // AND halfway it is 30 deg past the way, on the side the turn did not sweep (on)
+  const PlanResult half = at(11.5 + t_look / 2, way);
+  EXPECT_NEAR(half.v_des_prime.norm(), 0.15, 1e-12);
+  EXPECT_NEAR(std::remainder(half.primitive.yaw - way, 2 * M_PI), 30 * M_PI / 180.0, 1e-9);
+  // AND three quarters of the way it is coming back: 15 deg
+  EXPECT_NEAR(std::remainder(at(11.5 + 0.75 * t_look, way).primitive.yaw - way, 2 * M_PI), 15 * M_PI / 180.0,
+              1e-9);
+  // AND once done the speed is free
+  EXPECT_NEAR(at(11.5 + t_look + 0.01, way).v_des_prime.norm(), 3.5, 1e-12);
+
+  // GIVEN the same turned clockwise (goal a little to the right), and a blind phase of
+  // only 0.5 s
+  Planner cw(p);
+  const Vector3d right(-20, -1, 1.2);
+  const double way_r = std::atan2(-1.0, -20.0);
+  const auto at_r = [&](Planner& pl, double now, double heading) {
+    none.stamp = now;
+    VehicleState s = state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), now);
+    s.q = Eigen::Quaterniond(Eigen::AngleAxisd(heading, Vector3d::UnitZ()));
+    return pl.step(s, none, right, now, 0.0);
+  };
+  at_r(cw, 20.0, 0.0);
+  at_r(cw, 21.5, way_r);
+  // THEN the look goes the other way (clockwise past the way)
+  EXPECT_NEAR(std::remainder(at_r(cw, 21.5 + t_look / 2, way_r).primitive.yaw - way_r, 2 * M_PI),
+              -30 * M_PI / 180.0, 1e-9);
+  Planner brief(p);
+  at_r(brief, 20.0, 0.0);
+  // AND a blind phase shorter than look_min_blind_s is no turnaround: no look
+  EXPECT_NEAR(at_r(brief, 20.5, way_r).v_des_prime.norm(), 3.5, 1e-12);
+}

@@ -38,6 +38,9 @@ Validation PlannerParams::validate() const {
           require_positive("yaw_min_speed", yaw_min_speed),
           require_non_negative("view_half_angle_deg", view_half_angle_deg),
           require_non_negative("blind_speed", blind_speed),
+          require_range("look_deg", look_deg, 0.0, 180.0),
+          require_positive("look_rate", look_rate),
+          require_non_negative("look_min_blind_s", look_min_blind_s),
           require_non_negative("dynamic_margin_m", dynamic_margin_m),
           require_range("velocity_margin_sigmas", velocity_margin_sigmas, 0.0, 10.0),
           require_range("velocity_margin_max", velocity_margin_max, 0.0, 10.0),
@@ -111,6 +114,9 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("yaw_min_speed", p.yaw_min_speed);
   r.get("view_half_angle_deg", p.view_half_angle_deg);
   r.get("blind_speed", p.blind_speed);
+  r.get("look_deg", p.look_deg);
+  r.get("look_rate", p.look_rate);
+  r.get("look_min_blind_s", p.look_min_blind_s);
   r.get("dynamic_margin_m", p.dynamic_margin_m);
   r.get("velocity_margin_sigmas", p.velocity_margin_sigmas);
   r.get("velocity_margin_max", p.velocity_margin_max);

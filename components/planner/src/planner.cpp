@@ -217,9 +217,24 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
       if (ang > params_.view_half_angle_deg * M_PI / 180.0) {
         blind = true;
         vin.speed = std::min(vin.speed, params_.blind_speed);
+        if (blind_since_ < 0) {
+          blind_since_ = now;
+          const Eigen::Vector2d f = fwd.head<2>().normalized(), d = dir.normalized();
+          turn_sign_ = f.x() * d.y() - f.y() * d.x() >= 0 ? 1.0 : -1.0;
+        }
       }
     }
+    if (!blind && blind_since_ >= 0) {
+      if (params_.look_deg > 0 && now - blind_since_ >= params_.look_min_blind_s) {
+        look_start_ = now;
+        look_sign_ = turn_sign_;
+      }
+      blind_since_ = -1;
+    }
   }
+  const double look_T = params_.look_deg > 0 ? 2 * params_.look_deg * M_PI / 180.0 / params_.look_rate : 0;
+  const bool looking = !blind && now - look_start_ < look_T;
+  if (looking) vin.speed = std::min(vin.speed, params_.blind_speed);
   const VelocityPlanResult vp = velocity_.plan(vin);
   r.v_des_prime = vp.v_des_prime;
   r.obstacles_considered = vp.considered;
@@ -256,6 +271,12 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   if (blind && vp.v_des.head<2>().norm() < params_.yaw_min_speed &&
       vp.v_des_prime.head<2>().norm() > 1e-6)  // keep turning toward the motion
     r.primitive.yaw = std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x());
+  if (looking && vp.v_des_prime.head<2>().norm() > 1e-6) {
+    const double u = (now - look_start_) / look_T;  // 0 -> 1 -> 0 of look_deg
+    const double amp = (u < 0.5 ? 2 * u : 2 - 2 * u) * params_.look_deg * M_PI / 180.0;
+    r.primitive.yaw =
+        std::remainder(std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x()) + look_sign_ * amp, 2 * M_PI);
+  }
   r.solver_time_s = sol.t_opt_s;
   r.fallback_used = sol.fallback;
   r.solver_evaluations = sol.evaluations;
