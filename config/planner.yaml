@@ -34,13 +34,13 @@ transition_check_max: 24    # candidates passed over at most (then the latest co
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
 blind_speed: 0.15           # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. Turning nearly in place keeps the vehicle out of the crossers' band until its camera faces the way. crossing-20 oracle at v_max 3.5 (planner_sim_loop, seeds 101-220): 0.32 collisions a world; 0.25: 0.28; 0.1: 0.23 but v_mean 2.24; at v_max 3.0: 0.5 gave 0.73 (v_mean 2.25), 0.25 0.42 (2.20), 0.1 0.33 (2.06)
-look_deg: 30.0              # deg, after a blind turn (a turnaround) the heading goes on past the way by this, to the side the turn did not sweep, and back, at the blind speed (extension); 0: off.
+look_deg: 30.0              # deg, after a blind turn (a turnaround) the heading goes on past the way by this, on in the turn's commanded direction, and back, at the blind speed (extension); 0: off.
                             # crossing-20 pipeline (scripts/compare.py flights, paired): seeds 501-620 0.925 -> 0.717 collisions a world (-0.21 +- 0.12),
                             # held out 141-260 0.958 -> 0.708 (-0.25 +- 0.12), v_mean -0.16 m/s; oracle (seeds 101-220) 0.325 -> 0.117, v_mean 2.31 -> 2.13
-look_rate: 1.0              # rad/s, of that look (the bridge's max_yaw_rate)
+look_rate: 1.0              # rad/s, of that look (under the bridge's max_yaw_rate, 1.2)
 look_min_blind_s: 1.0       # s, blind turns shorter than this are no turnaround
 yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (extension); 0: camera along v_des. crossing-20 oracle (planner_sim_loop, seeds 221-340): 0.54 collisions a world against 1.39 without
-yaw_scan_period_s: 1.2      # s, one sweep left, right and back (the bridge limits the yaw rate to 1 rad/s)
+yaw_scan_period_s: 1.2      # s, one sweep left, right and back (4 x 20 deg / 1.2 s = 1.16 rad/s: the bridge limits the yaw rate to 1.2 rad/s)
 unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static
 dynamic_margin_m: 0.15       # m, boxes of dynamic obstacles with a covariance (perceived, not the oracle's) widened horizontally by this on top of r_safe (extension); 0: off. crossing-20 pipeline loop (planner_sim_loop --pipeline), seeds 181-220: 1.77 -> 1.27 collisions a world (-0.50 +- 0.31)
 velocity_margin_sigmas: 2.0  # a perceived mover's velocity is taken as known to within a horizontal disc of this many s.d. of its filter's

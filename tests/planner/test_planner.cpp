@@ -331,57 +331,51 @@ TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
 
 TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayToTheUnsweptSide) {
   // GIVEN a vehicle at rest with its goal behind it, a little to the left (+y): the
-  // blind turn is counter-clockwise and sweeps the left side
+  // blind turn is commanded counter-clockwise, through the left side
   PlannerParams p = fixed_params();  // blind_speed 0.15, v_max 3.5
   p.look_deg = 30;                   // look_rate 1 rad/s: 0.5236 s out, as long back
   p.look_min_blind_s = 1.0;
   p.yaw_scan_deg = 0;
-  Planner planner(p);
   ObstacleSet none;
-  const Vector3d goal(-20, 1, 1.2);
-  const double way = std::atan2(1.0, -20.0);  // 177.1 deg
-  const auto at = [&](double now, double heading) {
+  // One step of `pl` at `now`, the vehicle at rest at the origin facing `heading`.
+  const auto step = [&](Planner& pl, double now, double heading, const Vector3d& goal) {
     none.stamp = now;
     VehicleState s = state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), now);
     s.q = Eigen::Quaterniond(Eigen::AngleAxisd(heading, Vector3d::UnitZ()));
-    return planner.step(s, none, goal, now, 0.0);
+    return pl.step(s, none, goal, now, 0.0);
   };
-  EXPECT_NEAR(at(10.0, 0.0).v_des_prime.norm(), 0.15, 1e-12);  // blind
-  EXPECT_NEAR(at(10.8, 1.6).v_des_prime.norm(), 0.15, 1e-12);  // still blind
+  const auto off_way = [](const PlanResult& r, double way) { return std::remainder(r.primitive.yaw - way, 2 * M_PI); };
+  const double deg30 = 30 * M_PI / 180.0;
+  const double t_look = 2 * deg30;  // 1.047 s at 1 rad/s
+  Planner planner(p);
+  const Vector3d left(-20, 1, 1.2);
+  const double way = std::atan2(1.0, -20.0);  // 177.1 deg
+  EXPECT_NEAR(step(planner, 10.0, 0.0, left).v_des_prime.norm(), 0.15, 1e-12);  // blind
+  EXPECT_NEAR(step(planner, 10.8, 1.6, left).v_des_prime.norm(), 0.15, 1e-12);  // still blind
   // WHEN the way comes into view 1.5 s later
-  const double t_look = 2 * 30 * M_PI / 180.0;  // 1.047 s
-  const PlanResult first = at(11.5, way - 0.1);
+  const PlanResult first = step(planner, 11.5, way - 0.1, left);
   // THEN the look starts: speed held at the blind cap, the heading aimed at the way
   EXPECT_NEAR(first.v_des_prime.norm(), 0.15, 1e-12);
-  EXPECT_NEAR(std::remainder(first.primitive.yaw - way, 2 * M_PI), 0, 1e-9);
-  // AND halfway it is 30 deg past the way, on the side the turn did not sweep (on)
-  const PlanResult half = at(11.5 + t_look / 2, way);
+  EXPECT_NEAR(off_way(first, way), 0, 1e-9);
+  // AND halfway it is 30 deg past the way, on the other side (counter-clockwise on)
+  const PlanResult half = step(planner, 11.5 + t_look / 2, way, left);
   EXPECT_NEAR(half.v_des_prime.norm(), 0.15, 1e-12);
-  EXPECT_NEAR(std::remainder(half.primitive.yaw - way, 2 * M_PI), 30 * M_PI / 180.0, 1e-9);
+  EXPECT_NEAR(off_way(half, way), deg30, 1e-9);
   // AND three quarters of the way it is coming back: 15 deg
-  EXPECT_NEAR(std::remainder(at(11.5 + 0.75 * t_look, way).primitive.yaw - way, 2 * M_PI), 15 * M_PI / 180.0,
-              1e-9);
+  EXPECT_NEAR(off_way(step(planner, 11.5 + 0.75 * t_look, way, left), way), deg30 / 2, 1e-9);
   // AND once done the speed is free
-  EXPECT_NEAR(at(11.5 + t_look + 0.01, way).v_des_prime.norm(), 3.5, 1e-12);
+  EXPECT_NEAR(step(planner, 11.5 + t_look + 0.01, way, left).v_des_prime.norm(), 3.5, 1e-12);
 
-  // GIVEN the same turned clockwise (goal a little to the right), and a blind phase of
-  // only 0.5 s
+  // GIVEN the same turned clockwise (goal a little to the right)
   Planner cw(p);
   const Vector3d right(-20, -1, 1.2);
   const double way_r = std::atan2(-1.0, -20.0);
-  const auto at_r = [&](Planner& pl, double now, double heading) {
-    none.stamp = now;
-    VehicleState s = state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), now);
-    s.q = Eigen::Quaterniond(Eigen::AngleAxisd(heading, Vector3d::UnitZ()));
-    return pl.step(s, none, right, now, 0.0);
-  };
-  at_r(cw, 20.0, 0.0);
-  at_r(cw, 21.5, way_r);
+  step(cw, 20.0, 0.0, right);
+  step(cw, 21.5, way_r, right);
   // THEN the look goes the other way (clockwise past the way)
-  EXPECT_NEAR(std::remainder(at_r(cw, 21.5 + t_look / 2, way_r).primitive.yaw - way_r, 2 * M_PI),
-              -30 * M_PI / 180.0, 1e-9);
-  Planner brief(p);
-  at_r(brief, 20.0, 0.0);
+  EXPECT_NEAR(off_way(step(cw, 21.5 + t_look / 2, way_r, right), way_r), -deg30, 1e-9);
   // AND a blind phase shorter than look_min_blind_s is no turnaround: no look
-  EXPECT_NEAR(at_r(brief, 20.5, way_r).v_des_prime.norm(), 3.5, 1e-12);
+  Planner brief(p);
+  step(brief, 20.0, 0.0, right);
+  EXPECT_NEAR(step(brief, 20.5, way_r, right).v_des_prime.norm(), 3.5, 1e-12);
 }

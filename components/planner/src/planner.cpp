@@ -218,6 +218,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
         blind = true;
         vin.speed = std::min(vin.speed, params_.blind_speed);
         if (blind_since_ < 0) {
+          // The side the turn is commanded through: where the way lies as it begins
+          // (the bridge may go the other way round when the way is nearly behind).
           blind_since_ = now;
           const Eigen::Vector2d f = fwd.head<2>().normalized(), d = dir.normalized();
           turn_sign_ = f.x() * d.y() - f.y() * d.x() >= 0 ? 1.0 : -1.0;

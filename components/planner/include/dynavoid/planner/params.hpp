@@ -91,8 +91,9 @@ struct PlannerParams {
   double view_half_angle_deg = 42.6;   ///< deg, half the camera's horizontal FOV
   double blind_speed = 0.15;           ///< m/s, |v'_des| cap outside the view; 0: off
   /// Look the other way (extension): after a blind turn of at least look_min_blind_s,
-  /// the heading goes on past the way by look_deg, to the side the turn did not sweep,
-  /// and comes back (at look_rate), with |v'_des| <= blind_speed. 0: off.
+  /// the heading goes on past the way by look_deg, in the turn's commanded direction
+  /// (away from the side it was commanded through), and comes back (at look_rate),
+  /// with |v'_des| <= blind_speed. 0: off.
   double look_deg = 30.0;
   double look_rate = 1.0;              ///< rad/s
   double look_min_blind_s = 1.0;       ///< s

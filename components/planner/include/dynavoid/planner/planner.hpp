@@ -105,7 +105,7 @@ class Planner {
   PlannerCounters counters_;
   double last_step_time_s_ = 0;
   TimeS blind_since_ = -1;   // start of the current blind phase; < 0: not blind
-  double turn_sign_ = 1;     // rotation of the blind turn (+: counter-clockwise)
+  double turn_sign_ = 1;     // the blind turn as commanded (+: counter-clockwise)
   TimeS look_start_ = -1e300;
   double look_sign_ = 1;
   Eigen::Vector3d last_valid_p_ = Eigen::Vector3d::Zero();
