@@ -329,7 +329,7 @@ TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
               3.5, 1e-12);
 }
 
-TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayToTheUnsweptSide) {
+TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayAndBack) {
   // GIVEN a vehicle at rest with its goal behind it, a little to the left (+y): the
   // blind turn is commanded counter-clockwise, through the left side
   PlannerParams p = fixed_params();  // blind_speed 0.15, v_max 3.5
