@@ -270,14 +270,15 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   r.primitive.yaw = yaw_for(vp.v_des, state);
   if (vp.v_des.head<2>().norm() >= params_.yaw_min_speed)
     r.primitive.yaw = std::remainder(r.primitive.yaw + yaw_scan_offset(now), 2 * M_PI);
-  if (blind && vp.v_des.head<2>().norm() < params_.yaw_min_speed &&
-      vp.v_des_prime.head<2>().norm() > 1e-6)  // keep turning toward the motion
-    r.primitive.yaw = std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x());
-  if (looking && vp.v_des_prime.head<2>().norm() > 1e-6) {
-    const double u = (now - look_start_) / look_T;  // 0 -> 1 -> 0 of look_deg
-    const double amp = (u < 0.5 ? 2 * u : 2 - 2 * u) * params_.look_deg * M_PI / 180.0;
-    r.primitive.yaw =
-        std::remainder(std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x()) + look_sign_ * amp, 2 * M_PI);
+  if (vp.v_des_prime.head<2>().norm() > 1e-6) {
+    const double toward = std::atan2(vp.v_des_prime.y(), vp.v_des_prime.x());
+    if (blind && vp.v_des.head<2>().norm() < params_.yaw_min_speed)
+      r.primitive.yaw = toward;  // keep turning toward the motion
+    if (looking) {
+      const double u = (now - look_start_) / look_T;  // 0 -> 1 -> 0 of look_deg
+      const double amp = (u < 0.5 ? 2 * u : 2 - 2 * u) * params_.look_deg * M_PI / 180.0;
+      r.primitive.yaw = std::remainder(toward + look_sign_ * amp, 2 * M_PI);
+    }
   }
   r.solver_time_s = sol.t_opt_s;
   r.fallback_used = sol.fallback;
