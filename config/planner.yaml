@@ -27,6 +27,10 @@ band_desired_velocity: true   # v'_des too is lifted (same speed) until its tran
                               # ending the drift at the waypoint instead: crossing-20 pipeline (seeds 501-620) 0.925 -> 1.450 collisions a world, v_mean 1.98 -> 2.34
 proposals_from_current: true  # also project the current relative velocity v̂_n - v_obs (the paper's v_rel)
 current_velocity_weight: 1.0  # candidate cost w |v - v̂_n| + (1 - w) |v - v'_des| (eq. 14 from the current velocity)
+previous_choice_weight: 2.0   # candidate cost + this |v - v_des of the previous step|, which is also projected onto the violated pyramids (extension); 0: off (the paper).
+                              # the choice no longer jumps between ways round as the estimates move: crossing-20 pipeline (scripts/compare.py flights, paired)
+                              # seeds 501-620 0.717 -> 0.550 collisions a world (-0.17 +- 0.12), held out 141-260 0.708 -> 0.583 (-0.13 +- 0.09), v_mean -0.04 m/s (with escape_hold_yaw)
+escape_hold_yaw: true         # while escaping static boxes only, the heading is held, not turned toward v_des (extension): system-demo (pipeline, seeds 1-10) v_mean 1.74 -> 2.04 with previous_choice_weight 2
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 transition_check: true      # also check the transition (eq. 16-17, the way while the velocity changes) against the kept boxes moved on at their velocities; a candidate cutting through one is passed over for one that does not, else the one whose contact comes latest (extension). crossing-20 oracle (planner_sim_loop, seeds 101-220 / 221-340): 0.23 / 0.26 collisions a world against 0.38 / 0.38 without
 transition_check_dt: 0.04   # s, sampling step of that check

@@ -45,6 +45,7 @@ TEST(PlannerParams, InvalidValuesNameTheKey) {
       {[](PlannerParams& p) { p.look_deg = -5; }, "look_deg"},
       {[](PlannerParams& p) { p.look_rate = 0; }, "look_rate"},
       {[](PlannerParams& p) { p.look_min_blind_s = std::nan(""); }, "look_min_blind_s"},
+      {[](PlannerParams& p) { p.previous_choice_weight = -0.5; }, "previous_choice_weight"},
   };
   for (const Case& c : cases) {
     PlannerParams p;
@@ -59,7 +60,8 @@ TEST(PlannerParams, ReadsEveryKeyFromYaml) {
   auto r = runtime::ParamReader::from_string(
       "mode: static\nv_max: 2.5\nj_max: 30\nsolver: {max_evaluations: 10}\n"
       "frontend: {enabled: false, lookahead_m: 4}\nvelocity_margin_sigmas: 1.5\nvelocity_margin_max: 0.6\n"
-      "look_deg: 45\nlook_rate: 0.8\nlook_min_blind_s: 1.5\n",
+      "look_deg: 45\nlook_rate: 0.8\nlook_min_blind_s: 1.5\nprevious_choice_weight: 3\n"
+      "escape_hold_yaw: false\n",
       "test.yaml");
   PlannerParams p;
   read(r, p);
@@ -75,6 +77,8 @@ TEST(PlannerParams, ReadsEveryKeyFromYaml) {
   EXPECT_DOUBLE_EQ(p.look_deg, 45);
   EXPECT_DOUBLE_EQ(p.look_rate, 0.8);
   EXPECT_DOUBLE_EQ(p.look_min_blind_s, 1.5);
+  EXPECT_DOUBLE_EQ(p.previous_choice_weight, 3);
+  EXPECT_FALSE(p.escape_hold_yaw);
   EXPECT_DOUBLE_EQ(p.a_max, 6.0);  // untouched default
 }
 
@@ -123,6 +127,8 @@ TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
   EXPECT_DOUBLE_EQ(p.z_min, d.z_min);
   EXPECT_EQ(p.escape_faces, d.escape_faces);
   EXPECT_DOUBLE_EQ(p.current_velocity_weight, d.current_velocity_weight);
+  EXPECT_DOUBLE_EQ(p.previous_choice_weight, d.previous_choice_weight);
+  EXPECT_EQ(p.escape_hold_yaw, d.escape_hold_yaw);
   EXPECT_EQ(p.proposals_from_current, d.proposals_from_current);
   EXPECT_EQ(p.solver.settle_adaptive, d.solver.settle_adaptive);
   EXPECT_EQ(p.solver.settle_segment, d.solver.settle_segment);

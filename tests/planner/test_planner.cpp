@@ -379,3 +379,75 @@ TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayAndBack) {
   step(brief, 20.0, 0.0, right);
   EXPECT_NEAR(step(brief, 20.5, way_r, right).v_des_prime.norm(), 3.5, 1e-12);
 }
+
+TEST(PlannerStep, KeepsTheSideItChoseWhenTheEstimateShifts) {
+  // GIVEN a static box 5 m ahead, tall enough that only its sides can be passed, seen
+  // 0.05 m right of the path (the left side is the cheaper way round), then, one frame
+  // later, 0.05 m left of it (the right side is cheaper by as little)
+  PlannerParams p = fixed_params();
+  p.frontend.enabled = false;  // w_p is the goal: only the velocity planner chooses
+  p.previous_choice_weight = 2.0;
+  const Vector3d half(0.5, 0.4, 3.0), goal(20, 0, 1.2);
+  auto seen_at = [&](double y, double stamp) {
+    ObstacleSet obs;
+    obs.stamp = stamp;
+    obs.obstacles.push_back(obstacle(Vector3d(5, y, 1.2), half, Vector3d::Zero()));
+    return obs;
+  };
+  auto step_at = [&](Planner& pl, double y, double now) {
+    return pl.step(state_at(Vector3d(0, 0, 1.2), Vector3d(2, 0, 0), now), seen_at(y, now), goal, now, 0.0);
+  };
+  Planner keeps(p);
+  p.previous_choice_weight = 0.0;
+  Planner paper(p);
+  // WHEN both plan the first frame
+  const auto k1 = step_at(keeps, -0.05, 10.0);
+  const auto p1 = step_at(paper, -0.05, 10.0);
+  // THEN both go left of it (+y), as neither has a previous choice
+  EXPECT_EQ(k1.status, PlanStatus::kAvoiding);
+  EXPECT_GT(k1.v_des.y(), 0.1);
+  EXPECT_GT(p1.v_des.y(), 0.1);
+  // WHEN the box is seen on the other side of the path one frame later
+  const auto k2 = step_at(keeps, 0.05, 10.033);
+  const auto p2 = step_at(paper, 0.05, 10.033);
+  // THEN the paper's rule changes side, and the weighted one keeps to the left, safely
+  EXPECT_LT(p2.v_des.y(), -0.1);
+  EXPECT_GT(k2.v_des.y(), 0.1);
+  EXPECT_TRUE(k2.safe);
+  EXPECT_EQ(k2.status, PlanStatus::kAvoiding);
+  // AND a previous choice older than state_timeout_s is not kept
+  const auto k3 = step_at(keeps, 0.05, 10.033 + 2 * p.state_timeout_s);
+  EXPECT_LT(k3.v_des.y(), -0.1);
+}
+
+TEST(PlannerStep, AnEscapeKeepsTheHeading) {
+  // GIVEN a vehicle facing +x and moving on at 0.5 m/s, 0.2 m inside the inflated -x face of a
+  // wide, tall static box (its nearest way out is back, along -x)
+  PlannerParams p = fixed_params();
+  p.frontend.enabled = false;
+  ObstacleSet obs;
+  obs.stamp = 10.0;
+  obs.obstacles.push_back(obstacle(Vector3d(0.6, 0, 1.2), Vector3d(0.5, 2.0, 3.0), Vector3d::Zero()));
+  const auto st = state_at(Vector3d(0, 0, 1.2), Vector3d(0.5, 0, 0), 10.0);
+  p.escape_hold_yaw = true;
+  Planner holds(p);
+  p.escape_hold_yaw = false;
+  Planner turns(p);
+  const auto h = holds.step(st, obs, Vector3d(20, 0, 1.2), 10.0, 0.0);
+  const auto t = turns.step(st, obs, Vector3d(20, 0, 1.2), 10.0, 0.0);
+  // THEN both back out, and only the one with escape_hold_yaw off turns the camera round
+  // toward that motion, away from the box it backs off from
+  ASSERT_EQ(h.status, PlanStatus::kEscaping);
+  ASSERT_EQ(t.status, PlanStatus::kEscaping);
+  EXPECT_LT(h.v_des.x(), -0.5);
+  EXPECT_NEAR(h.primitive.yaw, 0.0, 1e-9);
+  EXPECT_GT(std::abs(t.primitive.yaw), 2.0);
+  // AND out of a mover's box (the same box coming at 0.2 m/s) the heading turns toward
+  // the way out as before: what lies that way matters more than the mover itself
+  ObstacleSet mover = obs;
+  mover.obstacles[0] = obstacle(Vector3d(0.6, 0, 1.2), Vector3d(0.5, 2.0, 3.0), Vector3d(-0.2, 0, 0));
+  const auto m = holds.step(st, mover, Vector3d(20, 0, 1.2), 10.0, 0.0);
+  ASSERT_EQ(m.status, PlanStatus::kEscaping);
+  EXPECT_LT(m.v_des.x(), -0.5);
+  EXPECT_GT(std::abs(m.primitive.yaw), 2.0);
+}

@@ -131,6 +131,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
     r.solver_time_s = s.t_opt_s;
     r.v_des = v;
     r.status = status;
+    last_v_des_ = v;
+    last_v_des_t_ = now;
   };
 
   // Stale inputs: brake to hover.
@@ -237,6 +239,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   const double look_T = params_.look_deg > 0 ? 2 * params_.look_deg * M_PI / 180.0 / params_.look_rate : 0;
   const bool looking = !blind && now - look_start_ < look_T;
   if (looking) vin.speed = std::min(vin.speed, params_.blind_speed);
+  vin.has_previous = now - last_v_des_t_ >= 0 && now - last_v_des_t_ <= params_.state_timeout_s;
+  vin.v_previous = last_v_des_;
   const VelocityPlanResult vp = velocity_.plan(vin);
   r.v_des_prime = vp.v_des_prime;
   r.obstacles_considered = vp.considered;
@@ -263,6 +267,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   }
   r.safe = vp.safe;
   r.v_des = vp.v_des;
+  last_v_des_ = vp.v_des;
+  last_v_des_t_ = now;
 
   // Motion primitive (eq. 20).
   const PrimitiveSolution sol = solver_.solve(start, vp.v_des, wp.waypoint);
@@ -280,6 +286,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
       r.primitive.yaw = std::remainder(toward + look_sign_ * amp, 2 * M_PI);
     }
   }
+  if (vp.status == VelocityStatus::kEscaping && params_.escape_hold_yaw && !vp.inside_dynamic)
+    r.primitive.yaw = yaw_for(Eigen::Vector3d::Zero(), state);  // face the box it backs off from
   r.solver_time_s = sol.t_opt_s;
   r.fallback_used = sol.fallback;
   r.solver_evaluations = sol.evaluations;

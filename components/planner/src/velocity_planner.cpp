@@ -142,7 +142,8 @@ void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source) {
   if (!within_speed(v)) return;
   const int n = static_cast<int>(order_.size());
   const double w = params_.current_velocity_weight;
-  const double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
+  double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
+  if (use_last_) cost += params_.previous_choice_weight * (v - v_last_).norm();
   cands_.push_back(Candidate{v, cost, first_violated(v, n), source});
 }
 
@@ -165,8 +166,11 @@ VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prim
   std::array<PyramidProposal, 4> props;
   const double h = params_.collision_horizon_s;
   // Level 1: proposals from every pyramid violated by a reference velocity: v'_des,
-  // the current v̂_n (the paper's v_rel), and the previous choice in lag iterations.
-  const Eigen::Vector3d* refs[3] = {&v_prime, params_.proposals_from_current ? &v_cur_ : nullptr, v_prev};
+  // the current v̂_n (the paper's v_rel), the previous choice in lag iterations, and
+  // the previous step's v_des (previous_choice_weight; not a candidate itself: a
+  // vehicle that keeps what it was doing drifts slow in the crossers' band).
+  const Eigen::Vector3d* refs[4] = {&v_prime, params_.proposals_from_current ? &v_cur_ : nullptr, v_prev,
+                                    use_last_ ? &v_last_ : nullptr};
   for (int k = 0; k < n; ++k) {
     for (const Eigen::Vector3d* ref : refs) {
       if (!ref) continue;
@@ -272,6 +276,8 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
                                 : Eigen::Vector3d::Zero();
   v_cur_ = in.v_n;
   a_cur_ = in.a_n;
+  use_last_ = in.has_previous && params_.previous_choice_weight > 0 && in.v_previous.allFinite();
+  v_last_ = in.v_previous;
   // v'_des must keep the vehicle in the altitude band too (extension): a vehicle
   // descending toward a waypoint that reverses its horizontal direction cannot arrest
   // the descent within the shared t_v; lift v'_des (same speed) until its transition
@@ -373,7 +379,10 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
   res.chosen_obstacle = sel.source >= 0 ? order_[sel.source] : -1;
   res.status = res.dropped > 0 ? VelocityStatus::kDroppedObstacles : VelocityStatus::kAvoiding;
   for (int k = 0; k < sel.active; ++k)
-    if (base_[k].kind() == ForbiddenPyramid::Kind::kInside) res.status = VelocityStatus::kEscaping;
+    if (base_[k].kind() == ForbiddenPyramid::Kind::kInside) {
+      res.status = VelocityStatus::kEscaping;
+      if (obs_[order_[k]].dynamic) res.inside_dynamic = true;
+    }
   return res;
 }
 

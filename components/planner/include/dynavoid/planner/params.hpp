@@ -84,6 +84,17 @@ struct PlannerParams {
   /// Acceleration cost of a candidate v (eq. 14 is its distance from the projected
   /// velocity): w |v - v̂_n| + (1 - w) |v - v'_des|. 0: distance from v'_des only.
   double current_velocity_weight = 1.0;
+  /// Keep to the previous step's choice (extension): a candidate's cost also has
+  /// previous_choice_weight |v - v_des of the previous step| (when that step is at most
+  /// state_timeout_s old), and that v_des is projected onto the violated pyramids as
+  /// v'_des and v̂_n are, so that the choice does not jump between sides as the
+  /// estimates move from frame to frame. 0: off (the paper).
+  double previous_choice_weight = 2.0;
+  /// While escaping from static boxes only (inside their inflation, none a mover's) the
+  /// heading is held instead of turned toward v_des (extension): the camera stays on the
+  /// box, and a short back-off does not turn it round (then blind, and a look) for
+  /// nothing. Out of a mover's box the heading follows v_des, toward the way out.
+  bool escape_hold_yaw = true;
   double yaw_min_speed = 0.5;          ///< m/s, below this horizontal |v_des| yaw is held
   /// Blind-motion cap (extension): while the heading is more than view_half_angle_deg
   /// (horizontally) away from the direction to w_p, the camera has not looked where the

@@ -32,6 +32,9 @@ struct VelocityPlanInput {
   Eigen::Vector3d a_n = Eigen::Vector3d::Zero();    ///< current acceleration
   Eigen::Vector3d waypoint = Eigen::Vector3d::Zero();  ///< w_p
   double speed = 0;  ///< |v'_des| (v_max, or less near the goal)
+  /// v_des of the previous step, when there is a recent one (previous_choice_weight).
+  bool has_previous = false;
+  Eigen::Vector3d v_previous = Eigen::Vector3d::Zero();
   std::span<const PlannerObstacle> obstacles;
 };
 
@@ -57,6 +60,7 @@ struct VelocityPlanResult {
   int transition_rejected = 0;  ///< candidates passed over for their transition (last selection)
   bool transition_clear = true; ///< the chosen v_des's transition stays out of the kept boxes
   int chosen_obstacle = -1;     ///< index (into input) of the pyramid the choice came from
+  bool inside_dynamic = false;  ///< escaping, and one of the boxes the vehicle is inside is a mover's
   double cost = 0;              ///< |v_des - v'_des|, m/s
   bool band_lifted = false;     ///< v'_des was lifted to stay in the altitude band
   double t_v_estimate = 0;      ///< s, last lag estimate (eq. 16 / a_max closed form)
@@ -145,6 +149,8 @@ class VelocityPlanner {
   Eigen::Vector3d apex_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_prime_ = Eigen::Vector3d::Zero();  // v'_des of this plan()
   Eigen::Vector3d v_cur_ = Eigen::Vector3d::Zero();    // v̂_n of this plan()
+  Eigen::Vector3d v_last_ = Eigen::Vector3d::Zero();   // the previous step's v_des ...
+  bool use_last_ = false;                              // ... given and weighted
   Eigen::Vector3d a_cur_ = Eigen::Vector3d::Zero();    // a_n of this plan()
   std::span<const PlannerObstacle> obs_;
   std::vector<int> order_;           // rank -> input index
