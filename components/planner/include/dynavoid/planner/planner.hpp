@@ -107,9 +107,9 @@ class Planner {
   TimeS blind_since_ = -1;   // start of the current blind phase; < 0: not blind
   double turn_sign_ = 1;     // the blind turn as commanded (+: counter-clockwise)
   TimeS look_start_ = -1e300;
+  double look_sign_ = 1;
   Eigen::Vector3d last_v_des_ = Eigen::Vector3d::Zero();  // the previous step's v_des ...
   TimeS last_v_des_t_ = -1e300;                           // ... and when it was planned
-  double look_sign_ = 1;
   Eigen::Vector3d last_valid_p_ = Eigen::Vector3d::Zero();
 };
 
