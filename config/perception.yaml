@@ -25,6 +25,7 @@ static_map_veto: true     # a moving observation of a cluster mostly in the stat
                           # coasts through a merge with one (a cluster bigger than its own by max_count_change),
                           # and no lost dynamic track is continued on one; false: it counts
 report_unconfirmed_velocity: true  # an unknown track whose last observation moved reports its filter velocity (class stays unknown) while it is confirmed (extension); false: zero
+unconfirmed_coast: true     # such a track keeps that velocity without an observation and, unmatched, moves on with its filter as a dynamic one does (extension); false: reported still at its last cluster
 dynamic_release: 3        # consecutive static classifications that make a dynamic track static
                           # again (then S_c applies); 0: dynamic while tracked
 dynamic_hold_travel: 0.3  # m, no release while the track point moved more than this over its

@@ -579,6 +579,47 @@ TEST(PerceptionEstimator, UnconfirmedMoverReportsItsFilterVelocity) {
   EXPECT_EQ(std::get<1>(off), dyn_on);
 }
 
+TEST(PerceptionEstimator, UnconfirmedMoverCoastsWithItsFilterWhenItLeavesTheView) {
+  // GIVEN a face moving at 1 m/s along +y before a still camera, seen for 0.5 s (its
+  // velocity observed, dynamic_confirm 20 not reached: still unknown), then gone for
+  // 0.3 s, as a crosser passing beside the vehicle leaves the view
+  struct Seen {
+    double y_last_seen = 0, y_gone = 0, vy_gone = 0;
+    bool reported = false;
+  };
+  const auto run = [](bool coast) {
+    PerceptionParams p = paper();
+    p.dynamic_confirm = 20;
+    p.report_unconfirmed_velocity = true;
+    p.unconfirmed_coast = coast;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    Seen out;
+    for (int k = 0; k <= 24; ++k) {
+      const double t = k * kFrame;
+      const bool seen = k <= 15;
+      const ObstacleSet& s = per.process(seen ? face_at(t, -1.0 + t) : cloud_at(t, {}), cam, intrinsics());
+      for (const auto& o : s.obstacles) {
+        EXPECT_EQ(o.cls, ObstacleClass::kUnknown);
+        if (seen) out.y_last_seen = o.position.y();
+        if (k == 24) out.reported = true, out.y_gone = o.position.y(), out.vy_gone = o.velocity.y();
+      }
+    }
+    return out;
+  };
+  // THEN with unconfirmed_coast the unknown track moves on with its filter, 0.3 m in
+  // the 0.3 s, and keeps reporting about 1 m/s
+  const Seen on = run(true);
+  ASSERT_TRUE(on.reported);
+  EXPECT_NEAR(on.y_gone - on.y_last_seen, 0.3, 0.06);
+  EXPECT_NEAR(on.vy_gone, 1.0, 0.15);
+  // AND without it the track stands still at its last cluster, with zero velocity
+  const Seen off = run(false);
+  ASSERT_TRUE(off.reported);
+  EXPECT_NEAR(off.y_gone, off.y_last_seen, 1e-9);
+  EXPECT_EQ(off.vy_gone, 0.0);
+}
+
 namespace {
 // A face 4 m ahead moving along +y at 2 m/s for 0.6 s, then turning round at
 // 3 m/s^2 (a shuttle-run turn: v = 2 - 3 (t - 0.6) down to -2 m/s).

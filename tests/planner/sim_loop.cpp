@@ -23,7 +23,8 @@
 // planner.solver.max_time_s=10 makes them repeat exactly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
-//                    [--pipeline [--truth-velocity | --truth-state]] [--log FILE.csv]
+//                    [--pipeline [--truth-velocity | --truth-box | --truth-class | --truth-state]
+//                     [--watch ID@T]] [--log FILE.csv]
 //
 // C is sim, bridge, planner or scenario (as dynavoid-run --set; with --pipeline also
 // camera, egomotion, perception). Prints one summary line (key=value) and, with --trace,
@@ -32,7 +33,11 @@
 // replaced by the nearest mover's true velocity (within 0.5 m), to tell the share of
 // velocity errors in the collisions from that of detection and position.
 // --truth-state (diagnostic, with --pipeline): the position, box and class (dynamic) too,
-// so that what is left is which movers are reported and when.
+// so that what is left is which movers are reported and when; --truth-box only the
+// position and box besides the velocity, --truth-class only the class.
+// --watch ID@T (diagnostic, with --pipeline): prints, every frame of the 1.5 s before sim
+// time T, the true mover ID and perception's reports near it (a collision's `id=` and
+// `t=` in --trace).
 // Exit 0: the mission completed without collision; 1: otherwise; 2: bad input.
 #include <algorithm>
 #include <array>
@@ -168,11 +173,49 @@ struct Options {
   // velocity of the nearest moving truth within 0.5 m, to tell velocity errors from
   // detection and position errors.
   bool truth_velocity = false;
-  // Diagnostic (with --pipeline): as --truth-velocity, and the position, box and
-  // class too (dynamic): what is left is detection (which movers are reported, when).
-  bool truth_state = false;
+  // Diagnostic (with --pipeline): as --truth-velocity, and the position and box
+  // (--truth-box), the class (dynamic; --truth-class) or both (--truth-state): what is
+  // left with both is detection (which movers are reported, when).
+  bool truth_box = false, truth_class = false;
+  // Diagnostic (with --pipeline): every frame of the 1.5 s before watch_t, the true
+  // mover watch_id and perception's reports within 1.5 m of it (--watch ID@T).
+  int watch_id = -1;
+  double watch_t = 0;
   std::string log;  // CSV of every planning step
 };
+
+#if DYNAVOID_SIM_LOOP_PIPELINE
+// --watch: the true mover `id` (its centre, velocity, whether its box is in the view)
+// and the vehicle, then each report within 1.5 m of the mover: track id, class, static
+// map flag, horizontal distance, position, velocity, box about the true centre, points
+// matched this frame (0: coasting), horizontal velocity s.d., velocity observation.
+void watch(double now, int id, const sim::Simulator& simulator, const ObstacleSet& set,
+           const perception::Tracker& tracker) {
+  for (const auto& g : simulator.ground_truth().obstacles) {
+    if (static_cast<int>(g.id) != id) continue;
+    const VehicleState& vs = simulator.true_state();
+    const Eigen::Vector3d fwd = vs.q * Eigen::Vector3d::UnitX();
+    std::printf("watch t=%.3f in_fov=%d true=(%.2f,%.2f,%.2f) v_true=(%.2f,%.2f) vehicle=(%.2f,%.2f,%.2f) "
+                "v=(%.2f,%.2f) yaw=%.0f\n",
+                now, static_cast<int>(g.in_fov), g.centroid.x(), g.centroid.y(), g.centroid.z(), g.velocity.x(),
+                g.velocity.y(), vs.p.x(), vs.p.y(), vs.p.z(), vs.v.x(), vs.v.y(),
+                std::atan2(fwd.y(), fwd.x()) * 180.0 / M_PI);
+    for (const auto& o : set.obstacles) {
+      const double d = (o.position - g.centroid).head<2>().norm();
+      if (d > 1.5) continue;
+      int obs = -1;
+      for (const auto& tr : tracker.tracks())
+        if (tr.id == o.id) obs = tr.has_velocity_obs ? 1 : 0;
+      const Eigen::Vector3d lo = o.aabb_min - g.centroid, hi = o.aabb_max - g.centroid;
+      std::printf("  report id=%u cls=%d map=%d d=%.2f p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f) box=(%.2f,%.2f,%.2f)-"
+                  "(%.2f,%.2f,%.2f) points=%u sd_v=%.2f velocity_obs=%d\n",
+                  o.id, static_cast<int>(o.cls), static_cast<int>(o.from_static_map), d, o.position.x(),
+                  o.position.y(), o.position.z(), o.velocity.x(), o.velocity.y(), lo.x(), lo.y(), lo.z(), hi.x(),
+                  hi.y(), hi.z(), o.point_count, std::sqrt(o.covariance(3, 3) + o.covariance(4, 4)), obs);
+    }
+  }
+}
+#endif
 
 int usage(const char* why) {
   std::fprintf(stderr, "planner_sim_loop: %s\nusage: planner_sim_loop SCENARIO.yaml [--config-dir DIR] "
@@ -200,8 +243,13 @@ int main(int argc, char** argv) {
       opt.trace = true;
     } else if (a == "--truth-velocity") {
       opt.truth_velocity = true;
-    } else if (a == "--truth-state") {
-      opt.truth_velocity = opt.truth_state = true;
+    } else if (a == "--truth-state" || a == "--truth-box" || a == "--truth-class") {
+      opt.truth_velocity = true;
+      opt.truth_box = opt.truth_box || a != "--truth-class";
+      opt.truth_class = opt.truth_class || a != "--truth-box";
+    } else if (a == "--watch" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%d@%lf", &opt.watch_id, &opt.watch_t) != 2)
+        return usage("--watch needs ID@T (a true mover's id, a sim time in s)");
     } else if (a == "--pipeline") {
 #if DYNAVOID_SIM_LOOP_PIPELINE
       opt.pipeline = true;
@@ -519,6 +567,8 @@ int main(int argc, char** argv) {
             if (tr.has_velocity_obs)
               if (const sim::ObstacleTruth* g = mover_near(tr.position))
                 obs_ratios.push_back(along(tr.velocity_obs, *g));
+          if (opt.watch_id >= 0 && now > opt.watch_t - 1.5 && now < opt.watch_t + 0.05)
+            watch(now, opt.watch_id, simulator, set, perc->tracker());
           if (opt.truth_velocity) {
             aided = set;
             for (auto& o : aided.obstacles) {
@@ -531,12 +581,12 @@ int main(int argc, char** argv) {
               }
               if (!best) continue;
               o.velocity = best->velocity;
-              if (opt.truth_state) {
+              if (opt.truth_box) {
                 o.position = best->centroid;
                 o.aabb_min = best->aabb_min;
                 o.aabb_max = best->aabb_max;
-                o.cls = ObstacleClass::kDynamic;
               }
+              if (opt.truth_class) o.cls = ObstacleClass::kDynamic;
             }
             session.on_obstacles(aided);
           } else {

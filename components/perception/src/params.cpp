@@ -128,6 +128,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("early_velocity", p.early_velocity);
   r.get("early_velocity_min_window", p.early_velocity_min_window);
   r.get("report_unconfirmed_velocity", p.report_unconfirmed_velocity);
+  r.get("unconfirmed_coast", p.unconfirmed_coast);
   r.get("dynamic_release", p.dynamic_release);
   r.get("dynamic_hold_travel", p.dynamic_hold_travel);
   r.get("reid_max_feature_distance", p.reid_max_feature_distance);

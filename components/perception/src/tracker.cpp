@@ -223,7 +223,8 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
   for (auto& tr : tracks_) {
     if (tr.cluster < 0) {
       // Coasting (eq. 6 second branch): a dynamic track moves with its filter.
-      if (tr.cls == ObstacleClass::kDynamic) tr.position = tr.kf.position();
+      if (tr.cls == ObstacleClass::kDynamic || (p_.unconfirmed_coast && unconfirmed_mover(tr)))
+        tr.position = tr.kf.position();
       continue;
     }
     const ClusterObservation& c = clusters[tr.cluster];
@@ -624,15 +625,19 @@ void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation
   }
 }
 
+bool Tracker::unconfirmed_mover(const Track& tr) const {
+  // dynamic_count > 0: the last velocity observation was moving (a static one resets it).
+  return p_.report_unconfirmed_velocity && tr.cls == ObstacleClass::kUnknown && tr.dynamic_count > 0 &&
+         (tr.has_velocity_obs || p_.unconfirmed_coast);
+}
+
 Obstacle Tracker::make_obstacle(const Track& tr) const {
   Obstacle o;
   o.id = tr.id;
   o.cls = tr.cls;
   o.position = tr.position;
-  const bool unconfirmed_mover = p_.report_unconfirmed_velocity && tr.cls == ObstacleClass::kUnknown &&
-                                 tr.has_velocity_obs && tr.dynamic_count > 0;
-  o.velocity = tr.cls == ObstacleClass::kDynamic || unconfirmed_mover ? tr.kf.velocity()
-                                                                       : Eigen::Vector3d::Zero();
+  o.velocity = tr.cls == ObstacleClass::kDynamic || unconfirmed_mover(tr) ? tr.kf.velocity()
+                                                                          : Eigen::Vector3d::Zero();
   o.aabb_min = tr.position + tr.aabb_min_offset;
   o.aabb_max = tr.position + tr.aabb_max_offset;
   if (tr.extent_key != INT64_MIN) {  // size_hold_time: the held extent about the position

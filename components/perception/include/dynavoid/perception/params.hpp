@@ -179,6 +179,12 @@ struct PerceptionParams {
   /// reports its filter velocity while dynamic_confirm counts (extension): the planner
   /// can act on a mover before it is confirmed. Its class stays unknown. false: zero.
   bool report_unconfirmed_velocity = true;
+  /// Such an unconfirmed mover keeps reporting its filter velocity in frames without
+  /// a velocity observation, and while it coasts (no cluster matched) it moves on with
+  /// its filter, as a dynamic track does (extension). Near the vehicle a crosser
+  /// often leaves the view before dynamic_confirm is reached; false: it is then
+  /// reported still, at its last cluster, with zero velocity.
+  bool unconfirmed_coast = true;
   /// Consecutive static classifications that turn a dynamic track static again
   /// (then the S_c rule applies); 0 = a dynamic track stays dynamic while tracked.
   int dynamic_release = 3;

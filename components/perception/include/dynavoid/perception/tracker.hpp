@@ -187,6 +187,9 @@ class Tracker {
     int cluster;
   };
   Obstacle make_obstacle(const Track& tr) const;
+  /// An unknown track reporting its filter velocity (report_unconfirmed_velocity,
+  /// unconfirmed_coast).
+  bool unconfirmed_mover(const Track& tr) const;
   /// Eq. 2's a for tr's next prediction over dt: its fitted acceleration, else its
   /// brake against the filter's velocity (kf.coast_brake, while the camera is slow),
   /// dropped once the filter is at rest or the camera is not slow.
