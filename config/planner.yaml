@@ -54,6 +54,8 @@ velocity_margin_sigmas: 2.0  # a perceived mover's velocity is taken as known to
                             # -0.05 m/s; 4: -0.45 +- 0.12 (501-620) at v_mean -0.16 and one world unfinished in 400 s
 velocity_margin_max: 1.0    # m/s, bound on that radius (a new track's filter has s.d. up to 1 m/s)
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
+waypoint_margin_m: 0.0      # m, a waypoint is reached (next one taken, or the hover at the last) once the estimate is this much inside the mission tolerance, which the sim and the evaluator judge on the true position (at most half of it); 0: at the tolerance.
+                            # 0.05: crossing-20 pipeline (scripts/compare.py flights, seeds 501-620) 0.433 -> 0.600 collisions a world (+0.17 +- 0.09), v_mean -0.06 m/s
 solver:                     # eq. 20 solver (NLopt LN_COBYLA, 1-D in t_v)
   max_evaluations: 60       # objective evaluations per solve
   max_time_s: 0.0005        # s, wall-time limit per solve

@@ -65,6 +65,37 @@ TEST(PlannerSession, MissionAdvancesWithinToleranceAndRepeats) {
   EXPECT_EQ(s.counters().waypoints_reached, 1u);
 }
 
+TEST(PlannerSession, AWaypointIsReachedWithAMarginInsideTheTolerance) {
+  // GIVEN a mission of tolerance 0.3 m, judged on the true position, and
+  // waypoint_margin_m 0.05: the estimate must come within 0.25 m
+  const auto reached = [](double margin, double d, bool last) {
+    SessionParams p;
+    p.waypoint_margin_m = margin;
+    Session s(p);
+    if (last)
+      s.set_mission({Vector3d(2, 0, 1.2)}, 1, 0.3);
+    else
+      s.set_mission({Vector3d(2, 0, 1.2), Vector3d(0, 0, 1.2)}, 1, 0.3);
+    s.on_obstacles(set_of(0.0, {}));
+    s.on_state(state_at(Vector3d(2 - d, 0, 1.2), 0.0));
+    const auto step = s.plan(0.0);
+    EXPECT_TRUE(step.has_value());
+    return last ? step->result.status == PlanStatus::kGoalReached : step->waypoints_reached == 1;
+  };
+  // THEN 0.28 m from it (0.02 m inside the tolerance) is not yet a waypoint reached,
+  // nor the hover at the last one; 0.24 m is
+  EXPECT_FALSE(reached(0.05, 0.28, false));
+  EXPECT_TRUE(reached(0.05, 0.24, false));
+  EXPECT_FALSE(reached(0.05, 0.28, true));
+  EXPECT_TRUE(reached(0.05, 0.24, true));
+  // AND with no margin the tolerance itself counts, as the paper's mission does
+  EXPECT_TRUE(reached(0.0, 0.28, false));
+  EXPECT_TRUE(reached(0.0, 0.28, true));
+  // AND the margin is at most half the tolerance
+  EXPECT_TRUE(reached(1.0, 0.14, false));
+  EXPECT_FALSE(reached(1.0, 0.16, false));
+}
+
 TEST(PlannerSession, BadAndOutOfOrderInputsAreCountedAndSkipped) {
   SessionParams p;
   Session s(p);

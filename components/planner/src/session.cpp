@@ -14,6 +14,7 @@ runtime::Validation SessionParams::validate() const {
                         require_positive("mission.tolerance", mission_tolerance),
                         require_non_negative("status_log_period_s", status_log_period_s),
                         require_non_negative("obstacle_memory_s", obstacle_memory_s),
+                        require_non_negative("waypoint_margin_m", waypoint_margin_m),
                         mission_repeat < 1 ? Validation(Invalid{"mission.repeat", "must be >= 1"})
                                            : std::nullopt});
 }
@@ -27,6 +28,7 @@ void read(runtime::ParamReader& r, SessionParams& p) {
   r.get("reference_max_velocity_error", p.reference_max_velocity_error);
   r.get("extrapolate_held_obstacles", p.extrapolate_held_obstacles);
   r.get("obstacle_memory_s", p.obstacle_memory_s);
+  r.get("waypoint_margin_m", p.waypoint_margin_m);
   auto m = r.child("mission");
   m.get("waypoints", p.mission);
   m.get("repeat", p.mission_repeat);
@@ -35,7 +37,8 @@ void read(runtime::ParamReader& r, SessionParams& p) {
 }
 
 Session::Session(const SessionParams& params)
-    : params_(params), planner_(params_.core), tolerance_(params.mission_tolerance) {
+    : params_(params), planner_(params_.core) {
+  use_tolerance(params_.mission_tolerance);
   if (params_.core.t_pl_fixed_s >= 0) t_pl_ = params_.core.t_pl_fixed_s;
   std::vector<Eigen::Vector3d> w;
   for (const auto& a : params_.mission) w.emplace_back(a[0], a[1], a[2]);
@@ -45,9 +48,17 @@ Session::Session(const SessionParams& params)
 void Session::set_mission(const std::vector<Eigen::Vector3d>& w, int repeat, double tol) {
   waypoints_.clear();
   for (int r = 0; r < std::max(1, repeat); ++r) waypoints_.insert(waypoints_.end(), w.begin(), w.end());
-  tolerance_ = tol > 0 ? tol : params_.mission_tolerance;
+  use_tolerance(tol > 0 ? tol : params_.mission_tolerance);
   current_ = 0;
   planner_.reset();
+}
+
+// The estimate must come waypoint_margin_m (at most half the tolerance) closer than the
+// mission tolerance, which is judged on the true position; the hover at the last
+// waypoint too.
+void Session::use_tolerance(double tol) {
+  tolerance_ = tol - std::min(params_.waypoint_margin_m, 0.5 * tol);
+  planner_.set_goal_tolerance(std::min(params_.core.goal_tolerance, tolerance_));
 }
 
 InputStatus Session::on_state(const VehicleState& s) {

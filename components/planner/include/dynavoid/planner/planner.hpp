@@ -87,6 +87,8 @@ class Planner {
   const std::vector<PlannerObstacle>& prepared_obstacles() const { return prepared_; }
   /// Resets the front-end memory (new goal).
   void reset() { frontend_.reset(); }
+  /// The goal_tolerance within which it hovers at the goal (the session's mission).
+  void set_goal_tolerance(double m) { params_.goal_tolerance = m; }
 
  private:
   PlanResult step_impl(const VehicleState& state, const ObstacleSet& obstacles,

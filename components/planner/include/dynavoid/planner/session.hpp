@@ -45,6 +45,12 @@ struct SessionParams {
   /// vehicle) are kept this long after their last appearance, moved on at their last
   /// velocity (extension; perception's own t_kf memory comes first). 0: off.
   double obstacle_memory_s = 2.0;
+  /// m, a waypoint counts as reached (the next one taken, or the hover at the last)
+  /// once the estimated position is this much closer than the mission tolerance (at
+  /// most half of it): the sim and the evaluator judge the tolerance on the true
+  /// position, which the estimate is a little off. 0: at the tolerance itself (the
+  /// default: 0.05 m cost v_mean on crossing-20, components/planner/README.md).
+  double waypoint_margin_m = 0.0;
 
   runtime::Validation validate() const;
 };
@@ -100,11 +106,12 @@ class Session {
     TimeS since = 0;  ///< stamp of the first set that carried this state
   };
   void extrapolate_held(ObstacleSet& s);
+  void use_tolerance(double tol);
 
   SessionParams params_;
   Planner planner_;
   std::vector<Eigen::Vector3d> waypoints_;
-  double tolerance_ = 0.3;
+  double tolerance_ = 0.3;  ///< m, the mission tolerance less waypoint_margin_m
   std::size_t current_ = 0;
   std::optional<VehicleState> state_;
   ObstacleSet obstacles_;
