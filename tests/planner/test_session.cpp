@@ -80,6 +80,7 @@ TEST(PlannerSession, AWaypointIsReachedWithAMarginInsideTheTolerance) {
     s.on_state(state_at(Vector3d(2 - d, 0, 1.2), 0.0));
     const auto step = s.plan(0.0);
     EXPECT_TRUE(step.has_value());
+    if (!step) return false;
     return last ? step->result.status == PlanStatus::kGoalReached : step->waypoints_reached == 1;
   };
   // THEN 0.28 m from it (0.02 m inside the tolerance) is not yet a waypoint reached,
