@@ -1,7 +1,7 @@
 # dynavoid planner core parameters (components/planner/README.md). Every key is optional;
 # unknown keys are an error. Units SI. Values from the paper's Table 2 where it has them.
 mode: dynamic               # "dynamic" (paper) | "static": every obstacle static (baseline)
-v_max: 3.5                  # m/s, speed limit and |v'_des|. crossing-20 oracle (planner_sim_loop, 120 worlds each): 0.32 collisions a world, v_mean 2.31 (3.0: 0.73 / 2.25 with blind_speed 0.5; 4.0: 0.17 / 2.43); the paper's crossing test averages 2.24
+v_max: 4.0                  # m/s, speed limit and |v'_des|. Faster, a crosser on a collision course stands nearer the nose (bearing atan(u / v)), in the view. scripts/compare.py flights, paired against 3.5: crossing-20 pipeline seeds 501-620 0.433 -> 0.400 collisions a world (-0.03 +- 0.08), held out 141-260 0.508 -> 0.458 (-0.05 +- 0.09), unsafe steps 4.1 -> 2.2 / 3.8 -> 2.0, v_mean 1.77 -> 1.83; oracle (--oracle, seeds 101-160) 0.117 -> 0.033 (-0.08 +- 0.04), v_mean 2.17 -> 2.32; 4.5: pipeline +0.01 +- 0.08 (501-620), oracle 0.100. The paper's crossing test averages 2.24
 a_max: 6.0                  # m/s^2, acceleration limit of eq. 20 (Table 2)
 j_max: 14.0                 # m/s^3, jerk limit of eq. 16/20 (a_max in 0.43 s): the tilt rate ~j/g stays under egomotion's 1.5 rad/s gate (omega_max, Table 2); crossing-20 with the yaw at <= 1.2 rad/s: 3 % of the states over the gate, 13 % with 20
 eta1: 10.0                  # eq. 20 weight of t_v (Table 2)

@@ -59,7 +59,8 @@ static void check_state(const dynavoid_msg_VehicleState* s) {
     fail("vehicle_state position outside the smoke flight volume", seq);
   const double v = sqrt(s->velocity[0] * s->velocity[0] + s->velocity[1] * s->velocity[1] +
                         s->velocity[2] * s->velocity[2]);
-  if (!(v < 4.0)) fail("vehicle_state speed above v_max", seq);
+  /* v_max 4 m/s (config/planner.yaml), the primitive's 5 % speed margin and tracking overshoot. */
+  if (!(v < 4.5)) fail("vehicle_state speed above v_max", seq);
   const double* q = s->orientation;
   if (!near(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-6))
     fail("vehicle_state orientation not a unit quaternion", seq);

@@ -24,6 +24,7 @@
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
 //                    [--pipeline [--truth-velocity | --truth-box | --truth-class | --truth-state]
+//                     [--truth-union]
 //                     [--watch ID@T]] [--log FILE.csv]
 //
 // C is sim, bridge, planner or scenario (as dynavoid-run --set; with --pipeline also
@@ -35,6 +36,8 @@
 // --truth-state (diagnostic, with --pipeline): the position, box and class (dynamic) too,
 // so that what is left is which movers are reported and when; --truth-box only the
 // position and box besides the velocity, --truth-class only the class.
+// --truth-union (diagnostic, with --pipeline, alone or with the above): each reported
+// mover's box grown to cover its true box too, the position and velocity as estimated.
 // --watch ID@T (diagnostic, with --pipeline): prints, every frame of the 1.5 s before sim
 // time T, the true mover ID and perception's reports near it (a collision's `id=` and
 // `t=` in --trace).
@@ -177,6 +180,10 @@ struct Options {
   // (--truth-box), the class (dynamic; --truth-class) or both (--truth-state): what is
   // left with both is detection (which movers are reported, when).
   bool truth_box = false, truth_class = false;
+  // Diagnostic (with --pipeline, alone or with the above): each reported mover's box
+  // grown to cover the nearest mover's true box too (--truth-union), position and
+  // velocity as estimated: the most that completing boxes clipped by the view can give.
+  bool truth_union = false;
   // Diagnostic (with --pipeline): every frame of the 1.5 s before watch_t, the true
   // mover watch_id and perception's reports within 1.5 m of it (--watch ID@T).
   int watch_id = -1;
@@ -247,6 +254,8 @@ int main(int argc, char** argv) {
       opt.truth_velocity = true;
       opt.truth_box = opt.truth_box || a != "--truth-class";
       opt.truth_class = opt.truth_class || a != "--truth-box";
+    } else if (a == "--truth-union") {
+      opt.truth_union = true;
     } else if (a == "--watch" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%d@%lf", &opt.watch_id, &opt.watch_t) != 2)
         return usage("--watch needs ID@T (a true mover's id, a sim time in s)");
@@ -569,7 +578,7 @@ int main(int argc, char** argv) {
                 obs_ratios.push_back(along(tr.velocity_obs, *g));
           if (opt.watch_id >= 0 && now > opt.watch_t - 1.5 && now < opt.watch_t + 0.05)
             watch(now, opt.watch_id, simulator, set, perc->tracker());
-          if (opt.truth_velocity) {
+          if (opt.truth_velocity || opt.truth_union) {
             aided = set;
             for (auto& o : aided.obstacles) {
               if (o.from_static_map) continue;
@@ -580,6 +589,11 @@ int main(int argc, char** argv) {
                 if (g.dynamic && d < bd) bd = d, best = &g;
               }
               if (!best) continue;
+              if (opt.truth_union) {
+                o.aabb_min = o.aabb_min.cwiseMin(best->aabb_min);
+                o.aabb_max = o.aabb_max.cwiseMax(best->aabb_max);
+              }
+              if (!opt.truth_velocity) continue;
               o.velocity = best->velocity;
               if (opt.truth_box) {
                 o.position = best->centroid;

@@ -218,14 +218,15 @@ TEST(PlannerStep, YawScanSweepsAboutTheMotion) {
 }
 
 TEST(PlannerStep, StaticModeDiffersFromDynamicOnACrosser) {
-  // GIVEN a crosser at (6,-4) moving +y at 2 m/s: it meets the vehicle (3 m/s along x)
-  // at (6, 0) after 2 s. Treated as static it is off the path.
+  // GIVEN a crosser at (6,-3) moving +y at 2 m/s: it meets the vehicle flying v'_des
+  // (v_max, 4 m/s along x) at (6, 0) after 1.5 s. Treated as static it is off the path.
   ObstacleSet obs;
   obs.stamp = 10.0;
-  obs.obstacles.push_back(obstacle(Vector3d(6, -4, 0.9), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 2, 0)));
+  obs.obstacles.push_back(obstacle(Vector3d(6, -3, 0.9), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 2, 0)));
   const auto st = state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0);
   PlannerParams pd = fixed_params();
-  PlannerParams ps = fixed_params();
+  pd.v_max = 4.0;
+  PlannerParams ps = pd;
   ps.mode = "static";
   Planner dyn(pd), stat(ps);
   const auto rd = dyn.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
@@ -240,15 +241,16 @@ TEST(PlannerStep, AnUnknownObstacleWithAVelocityIsDynamic) {
   // (a mover perception has not confirmed yet)
   ObstacleSet obs;
   obs.stamp = 10.0;
-  obs.obstacles.push_back(obstacle(Vector3d(6, -4, 0.9), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 2, 0)));
+  obs.obstacles.push_back(obstacle(Vector3d(6, -3, 0.9), Vector3d(0.25, 0.25, 0.9), Vector3d(0, 2, 0)));
   obs.obstacles[0].cls = ObstacleClass::kUnknown;
   const auto st = state_at(Vector3d(0, 0, 1.2), Vector3d(3, 0, 0), 10.0);
   PlannerParams p = fixed_params();
+  p.v_max = 4.0;  // v'_des meets the crosser
   Planner on(p);
   p.unknown_with_velocity_dynamic = false;
   Planner off(p);
   // THEN it is avoided as the dynamic crosser it is; with the switch off it is a static
-  // box 4 m off the path, and the way is free
+  // box 3 m off the path, and the way is free
   const auto r_on = on.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
   const auto r_off = off.step(st, obs, Vector3d(20, 0, 1.2), 10.0);
   EXPECT_NE(r_on.status, PlanStatus::kFree);
@@ -304,7 +306,8 @@ TEST(PlannerStep, FrontEndRoutesAroundAStaticWall) {
 
 TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
   // GIVEN a vehicle at rest facing +x (identity attitude), no obstacle
-  Planner planner(fixed_params());  // blind_speed 0.15, view_half_angle_deg 42.6, v_max 3.5
+  Planner planner(fixed_params());  // blind_speed 0.15, view_half_angle_deg 42.6
+  const double v_max = fixed_params().v_max;
   ObstacleSet none;
   const auto v_prime = [&](double now, const Vector3d& goal) {
     none.stamp = now;
@@ -317,8 +320,8 @@ TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
   EXPECT_NEAR(behind.x(), -0.15, 1e-12);
   EXPECT_NEAR(v_prime(10.02, Vector3d(10, 10, 1.2)).norm(), 0.15, 1e-12);
   // AND at 40 deg off (inside the 42.6 deg half-FOV) or ahead, v_max
-  EXPECT_NEAR(v_prime(10.04, Vector3d(20 * std::cos(0.698), 20 * std::sin(0.698), 1.2)).norm(), 3.5, 1e-12);
-  EXPECT_NEAR(v_prime(10.06, Vector3d(20, 0, 1.2)).norm(), 3.5, 1e-12);
+  EXPECT_NEAR(v_prime(10.04, Vector3d(20 * std::cos(0.698), 20 * std::sin(0.698), 1.2)).norm(), v_max, 1e-12);
+  EXPECT_NEAR(v_prime(10.06, Vector3d(20, 0, 1.2)).norm(), v_max, 1e-12);
   // AND with the cap off, v_max behind too
   PlannerParams off = fixed_params();
   off.blind_speed = 0;
@@ -326,13 +329,13 @@ TEST(PlannerStep, BlindCapHoldsTheSpeedUntilTheWayIsInView) {
   none.stamp = 10.0;
   EXPECT_NEAR(uncapped.step(state_at(Vector3d(0, 0, 1.2), Vector3d::Zero(), 10.0), none, Vector3d(-20, 0, 1.2), 10.0, 0.0)
                   .v_des_prime.norm(),
-              3.5, 1e-12);
+              v_max, 1e-12);
 }
 
 TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayAndBack) {
   // GIVEN a vehicle at rest with its goal behind it, a little to the left (+y): the
   // blind turn is commanded counter-clockwise, through the left side
-  PlannerParams p = fixed_params();  // blind_speed 0.15, v_max 3.5
+  PlannerParams p = fixed_params();  // blind_speed 0.15
   p.look_deg = 30;                   // look_rate 1 rad/s: 0.5236 s out, as long back
   p.look_min_blind_s = 1.0;
   p.yaw_scan_deg = 0;
@@ -364,7 +367,7 @@ TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayAndBack) {
   // AND three quarters of the way it is coming back: 15 deg
   EXPECT_NEAR(off_way(step(planner, 11.5 + 0.75 * t_look, way, left), way), deg30 / 2, 1e-9);
   // AND once done the speed is free
-  EXPECT_NEAR(step(planner, 11.5 + t_look + 0.01, way, left).v_des_prime.norm(), 3.5, 1e-12);
+  EXPECT_NEAR(step(planner, 11.5 + t_look + 0.01, way, left).v_des_prime.norm(), p.v_max, 1e-12);
 
   // GIVEN the same turned clockwise (goal a little to the right)
   Planner cw(p);
@@ -377,7 +380,7 @@ TEST(PlannerStep, AfterATurnaroundTheHeadingLooksPastTheWayAndBack) {
   // AND a blind phase shorter than look_min_blind_s is no turnaround: no look
   Planner brief(p);
   step(brief, 20.0, 0.0, right);
-  EXPECT_NEAR(step(brief, 20.5, way_r, right).v_des_prime.norm(), 3.5, 1e-12);
+  EXPECT_NEAR(step(brief, 20.5, way_r, right).v_des_prime.norm(), p.v_max, 1e-12);
 }
 
 TEST(PlannerStep, KeepsTheSideItChoseWhenTheEstimateShifts) {

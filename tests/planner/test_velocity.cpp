@@ -203,14 +203,14 @@ TEST(PlannerVelocity, AltitudeBandRejectsProposalsThatLeaveIt) {
 }
 
 TEST(PlannerVelocity, EscapeMayLeaveByAnotherNearFace) {
-  // GIVEN the vehicle inside the inflated box of a crosser moving +y at 2.5 m/s, 0.15 m
+  // GIVEN the vehicle inside the inflated box of a crosser moving +y at 3.2 m/s, 0.15 m
   // from the +y face (ahead of the crosser) and 0.25 m from the +x face; box inflated by
   // r_safe = 0.3: x 2.45-3.55, y -0.55-0.55
   PlannerParams params;
   params.max_lag_iterations = 0;
-  const Vector3d c(3, 0, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 2.5, 0);
+  const Vector3d c(3, 0, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 3.2, 0);
   std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
-  // WHEN only the least-penetration face (+y) may be used: v.y >= 2.5 + 1 > v_max
+  // WHEN only the least-penetration face (+y) may be used: v.y >= 3.2 + 1 > v_max (4)
   params.escape_faces = 1;
   VelocityPlanner one(params);
   const auto r1 = one.plan(input(obs, Vector3d(3.3, 0.4, 1.2)));

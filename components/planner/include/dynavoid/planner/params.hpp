@@ -48,7 +48,7 @@ struct FrontEndParams {
 
 struct PlannerParams {
   std::string mode = "dynamic";        ///< "dynamic" | "static"
-  double v_max = 3.5;                  ///< m/s, speed limit, |v'_des| (Algorithm 2 line 1)
+  double v_max = 4.0;                  ///< m/s, speed limit, |v'_des| (Algorithm 2 line 1)
   double a_max = 6.0;                  ///< m/s^2, Table 2
   double j_max = 14.0;                 ///< m/s^3, jerk limit (eq. 16, 20)
   double eta1 = 10.0;                  ///< eq. 20 weight of t_v, Table 2
