@@ -182,7 +182,8 @@ struct Options {
   bool truth_box = false, truth_class = false;
   // Diagnostic (with --pipeline, alone or with the above): each reported mover's box
   // grown to cover the nearest mover's true box too (--truth-union), position and
-  // velocity as estimated: the most that completing boxes clipped by the view can give.
+  // velocity as estimated: a bound on what completing the boxes (cut by the view, their
+  // back unseen) can give.
   bool truth_union = false;
   // Diagnostic (with --pipeline): every frame of the 1.5 s before watch_t, the true
   // mover watch_id and perception's reports within 1.5 m of it (--watch ID@T).

@@ -208,6 +208,7 @@ TEST(PlannerVelocity, EscapeMayLeaveByAnotherNearFace) {
   // r_safe = 0.3: x 2.45-3.55, y -0.55-0.55
   PlannerParams params;
   params.max_lag_iterations = 0;
+  params.v_max = 4.0;
   const Vector3d c(3, 0, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 3.2, 0);
   std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
   // WHEN only the least-penetration face (+y) may be used: v.y >= 3.2 + 1 > v_max (4)
