@@ -29,7 +29,9 @@
 //
 // C is sim, bridge, planner or scenario (as dynavoid-run --set; with --pipeline also
 // camera, egomotion, perception). Prints one summary line (key=value) and, with --trace,
-// one line per collision with the planner's view (and perception's, with --pipeline).
+// one line per collision with the planner's view (and perception's, with --pipeline,
+// and dropped_1s: the clouds egomotion dropped in the second before, mostly at its
+// angular-rate gate).
 // --truth-velocity (diagnostic, with --pipeline): each reported obstacle's velocity is
 // replaced by the nearest mover's true velocity (within 0.5 m), to tell the share of
 // velocity errors in the collisions from that of detection and position.
@@ -363,6 +365,7 @@ int main(int argc, char** argv) {
   egomotion::WorldCloud world_cloud;
 #endif
   long clouds_used = 0, clouds_dropped = 0;
+  std::vector<TimeS> dropped_at;  // sim times of the clouds egomotion dropped (--trace)
   // --pipeline: reported dynamic velocities against the truth (along-track ratios and
   // errors; also within 4 m of the vehicle) and the raw observations' ratios.
   std::vector<double> vel_ratios, vel_errs, near_ratios, near_errs, obs_ratios;
@@ -611,6 +614,7 @@ int main(int argc, char** argv) {
           ++clouds_used;
         } else {
           ++clouds_dropped;
+          dropped_at.push_back(now);
         }
       }
 #endif
@@ -674,6 +678,10 @@ int main(int argc, char** argv) {
         B = {sp.motion.to[0], sp.motion.to[1]};
       }
       std::printf("collision ends=(%.2f,%.2f)-(%.2f,%.2f) ", A.x(), A.y(), B.x(), B.y());
+      if (opt.pipeline) {  // clouds egomotion dropped (angular-rate gate, stale state) in the last second
+        const auto n = std::count_if(dropped_at.begin(), dropped_at.end(), [&](TimeS t) { return t > now - 1.0; });
+        std::printf("dropped_1s=%ld ", static_cast<long>(n));
+      }
 #if DYNAVOID_SIM_LOOP_PIPELINE
       if (perc) {  // what perception last reported nearest the crosser
         const Eigen::Vector3d c_true = truth.p + rel;
