@@ -16,6 +16,10 @@ flights: planner_sim_loop (sim, bridge, planner and, unless --oracle, camera,
 egomotion and perception cores in one process) on crossing-20 in its repeatable form
 (planner.t_pl_fixed_s=0.0001, planner.solver.max_time_s=10), one world per seed,
 paired per seed: the mean difference, variant - baseline, with its standard error.
+Flights are chaotic: the pairing is of worlds, not of outcomes, and one run of the
+defaults is one draw (a null change, --set scenario.camera.depth_noise=0.00101, moved
+seeds 1001-1120 by -0.242 +- 0.099). Set a variant against a null run on the same
+seeds, and confirm on a second set (components/planner/README.md).
 
 --set applies to the variant only, --base-set to both (COMPONENT.key=value, as
 dynavoid-run --set). Without --set only the baseline is run and printed.
