@@ -117,6 +117,28 @@ def paired(base, variant):
     return mean, math.sqrt(var / n)
 
 
+def correlation(xs, ys):
+    """Pearson correlation of two equal-length sequences; None when either is constant.
+
+    (The first case by hand: sxy 11.5, sxx 5, syy 26.75, 11.5 / sqrt(133.75).)
+
+    >>> round(correlation([0, 1, 2, 3], [0, 2, 4, 7]), 6)
+    0.994377
+    >>> correlation([0, 0, 0], [1, 0, 2]) is None
+    True
+    """
+    n = len(xs)
+    if n < 2:
+        return None
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    sxx = sum((x - mx) ** 2 for x in xs)
+    syy = sum((y - my) ** 2 for y in ys)
+    if sxx == 0 or syy == 0:
+        return None
+    return sxy / math.sqrt(sxx * syy)
+
+
 def mean(xs):
     xs = [x for x in xs if not math.isnan(x)]
     return sum(xs) / len(xs) if xs else float("nan")
@@ -277,6 +299,14 @@ def flights(args, variants):
         d, se = paired([p[0] for p in pairs], [p[1] for p in pairs]) if pairs else (float("nan"), 0.0)
         print(f"| {label} | {fmt(b, digits)} | {fmt(mean(vals[1]), digits)} | "
               f"{d:+.{max(digits, 3)}f} ± {se:.{max(digits, 3)}f} |")
+    if two:
+        # What the pairing buys: with equal spreads the paired s.e. is sqrt(1 - r) of an
+        # unpaired one. Flights are chaotic: r near 0 means one run is one draw.
+        c = [[float(f.get("collisions", float("nan"))) for f in fs] for fs in fields]
+        r = correlation(c[0], c[1])
+        print("per-world correlation of collisions, baseline and variant: "
+              + (f"r = {r:.2f} (paired s.e. about {math.sqrt(max(0.0, 1 - r)):.2f} of an unpaired one)"
+                 if r is not None else "none (no spread)"))
 
 
 def main():
