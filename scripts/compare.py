@@ -33,6 +33,7 @@ import concurrent.futures
 import math
 import os
 import re
+import statistics
 import subprocess
 import sys
 
@@ -127,16 +128,10 @@ def correlation(xs, ys):
     >>> correlation([0, 0, 0], [1, 0, 2]) is None
     True
     """
-    n = len(xs)
-    if n < 2:
+    try:
+        return statistics.correlation(xs, ys)
+    except statistics.StatisticsError:  # fewer than two points, or no spread
         return None
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
-    sxx = sum((x - mx) ** 2 for x in xs)
-    syy = sum((y - my) ** 2 for y in ys)
-    if sxx == 0 or syy == 0:
-        return None
-    return sxy / math.sqrt(sxx * syy)
 
 
 def mean(xs):
