@@ -5,6 +5,7 @@
                              [--moving-seeds 7,101-105/106-111] [--build DIR]
   scripts/compare.py flights [--set C.K=V ...] [--base-set C.K=V ...] [--jobs N]
                              [--seeds 141-260] [--oracle] [--scenario FILE] [--build DIR]
+                             [--escape]
 
 replay: bench_perception_scene (sim, camera, egomotion, perception and the CLEAR MOT
 in one process, deterministic) on perception-hover and its held-out copies B and C
@@ -20,6 +21,12 @@ Flights are chaotic: the pairing is of worlds, not of outcomes, and one run of t
 defaults is one draw (a null change, --set scenario.camera.depth_noise=0.00101, moved
 seeds 1001-1120 by -0.242 +- 0.099). Set a variant against a null run on the same
 seeds, and confirm on a second set (components/planner/README.md).
+
+--escape (flights) runs planner_sim_loop with --trace (the same flights) and adds its
+escape check's split of the collisions (tests/planner/escape.hpp): the crosser never in
+the view; no escape within the planner's limits even from the state at first sight;
+an escape until after the sight but not a frame past the planner's first report of it
+(the oracle reports at sight); an escape still open then.
 
 --set applies to the variant only, --base-set to both (COMPONENT.key=value, as
 dynavoid-run --set). Without --set only the baseline is run and printed.
@@ -255,7 +262,7 @@ def read_baseline(path, seeds):
 def flights(args, variants):
     exe = os.path.join(args.build, "bin", "planner_sim_loop")
     seeds = parse_seeds(args.seeds)
-    mode = [] if args.oracle else ["--pipeline"]
+    mode = ([] if args.oracle else ["--pipeline"]) + (["--trace"] if args.escape else [])
     kept = [args.kept] if args.kept else []  # the baseline, read from --baseline
     names = ["base.txt", "variant.txt"][len(kept):len(variants)]
     cmds = [[exe, args.scenario] + mode + REPEATABLE + ["--set", f"scenario.seed={s}"] + extra
@@ -284,6 +291,11 @@ def flights(args, variants):
     if not args.oracle:
         measures += [("perception vel_err (m/s)", "vel_err", 3),
                      ("detection delay p50 (s)", "detect_delay_p50", 3)]
+    if args.escape:
+        measures += [("collisions a world: crosser never in view", "escape_never_seen", 3),
+                     ("... no escape from first sight", "escape_none", 3),
+                     ("... escape lost before the first report", "escape_lost_before_report", 3),
+                     ("... escape open at the first report", "escape_open_at_report", 3)]
     for label, key, digits in measures:
         vals = [[float(f.get(key, float("nan"))) for f in fs] for fs in fields]
         b = mean(vals[0])
@@ -318,6 +330,8 @@ def main():
     ap.add_argument("--oracle", action="store_true", help="flights: the sim's oracle obstacles")
     ap.add_argument("--moving-seeds", default="7,101-105/106-111",
                     help="replay: crossing-20 seed groups of the moving camera, '/'-separated")
+    ap.add_argument("--escape", action="store_true",
+                    help="flights: --trace, and the collisions split by the escape check")
     ap.add_argument("--keep", metavar="DIR", help="write every run's output line to DIR")
     ap.add_argument("--baseline", metavar="FILE",
                     help="flights: the baseline's lines from a kept base.txt / variant.txt (same "

@@ -14,8 +14,17 @@ target_compile_definitions(test_planner PRIVATE DYNAVOID_PLANNER_YAML="${PROJECT
 
 # The paper's planner test in one process (sim + bridge + planner cores, no DDS).
 if(TARGET dynavoid_sim_core AND TARGET dynavoid_bridge_core AND TARGET dynavoid_evaluator_core)
+  # The escape check of --trace (could the vehicle still have got out of the way?).
+  add_library(planner_escape STATIC escape.cpp)
+  target_include_directories(planner_escape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(planner_escape PUBLIC dynavoid_sim_core)
+  dynavoid_warnings(planner_escape)
+  add_executable(test_escape test_escape.cpp)
+  target_link_libraries(test_escape PRIVATE planner_escape GTest::gtest_main)
+  dynavoid_warnings(test_escape)
+  gtest_discover_tests(test_escape)
   add_executable(planner_sim_loop sim_loop.cpp)
-  target_link_libraries(planner_sim_loop PRIVATE dynavoid_planner_core dynavoid_sim_core
+  target_link_libraries(planner_sim_loop PRIVATE dynavoid_planner_core dynavoid_sim_core planner_escape
                         dynavoid_bridge_core dynavoid_evaluator_core yaml-cpp)
   target_compile_definitions(planner_sim_loop PRIVATE DYNAVOID_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   # --pipeline: the camera, egomotion and perception cores in the loop instead of the oracle.
@@ -39,6 +48,15 @@ if(TARGET planner_sim_loop)
              COMMAND planner_sim_loop ${PROJECT_SOURCE_DIR}/config/scenarios/smoke.yaml --pipeline)
     set_tests_properties(PlannerSimLoop.smoke_pipeline PROPERTIES TIMEOUT 120)
   endif()
+  # --trace's escape check sorts a collision it can tell by hand: a crosser from behind
+  # (never in view) and one head-on too fast to dodge (no escape from first sight).
+  foreach(case "from-behind;escape_never_seen=1 escape_none=0" "head-on;escape_never_seen=0 escape_none=1")
+    list(GET case 0 _name)
+    list(GET case 1 _want)
+    add_test(NAME PlannerSimLoop.escape_${_name}
+             COMMAND sh -c "out=$($<TARGET_FILE:planner_sim_loop> ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/escape-${_name}.yaml --trace 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'collisions=1 ' && echo \"$out\" | grep -q '${_want} escape_lost_before_report=0 escape_open_at_report=0'")
+    set_tests_properties(PlannerSimLoop.escape_${_name} PROPERTIES TIMEOUT 120)
+  endforeach()
   # A bad value exits 2 naming the key.
   add_test(NAME PlannerSimLoop.bad_config
            COMMAND sh -c "out=$($<TARGET_FILE:planner_sim_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/smoke.yaml --set planner.v_max=-1 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'planner.yaml:v_max'")

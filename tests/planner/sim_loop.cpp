@@ -31,7 +31,12 @@
 // camera, egomotion, perception). Prints one summary line (key=value) and, with --trace,
 // one line per collision with the planner's view (and perception's, with --pipeline,
 // and dropped_1s: the clouds egomotion dropped in the second before, mostly at its
-// angular-rate gate).
+// angular-rate gate), and escape=(window W seen_after S moving_after M): how long after
+// the crosser came into view the vehicle could still have got out of its way within the
+// planner's limits (escape.hpp; -1: not even then), and, with --pipeline, when
+// perception first reported it (any class) and as moving; the summary line then ends
+// with the collisions split by that check (escape_never_seen, escape_none,
+// escape_lost_before_report: not open a frame past the first report, escape_open_at_report).
 // --truth-velocity (diagnostic, with --pipeline): each reported obstacle's velocity is
 // replaced by the nearest mover's true velocity (within 0.5 m), to tell the share of
 // velocity errors in the collisions from that of detection and position.
@@ -68,6 +73,7 @@
 #include "dynavoid/sim/scenario.hpp"
 #include "dynavoid/sim/simulator.hpp"
 #include "dynavoid/sim/world.hpp"
+#include "escape.hpp"
 #if DYNAVOID_SIM_LOOP_PIPELINE
 #include "../egomotion/sim_chain.hpp"
 #include "dynavoid/camera/frame_processor.hpp"
@@ -374,6 +380,7 @@ int main(int argc, char** argv) {
   struct Episode {
     bool open = false, reported = false, seen = false;
     double t_enter = 0, t_last_in = -1e9;
+    double t_seen = -1, t_reported = -1;  // sim times of the first report (any class) and the first moving one
   };
   std::vector<double> seen_delays;  // to the first report of any class within 0.5 m
   std::map<std::uint32_t, Episode> episodes;
@@ -413,6 +420,18 @@ int main(int argc, char** argv) {
   long rate_n = 0, rate_over = 0;  // odometry samples in flight / with a body rate > 1.5 rad/s
   std::map<std::uint32_t, std::array<double, 3>> first_sight;  // id -> range, bearing (deg), own speed
   std::map<std::uint32_t, TimeS> known_since;  // id -> start of its continuous presence in the oracle set
+  // --trace: the escape check at each collision (escape.hpp). The vehicle's true state at
+  // each frame (about 80 bytes a frame), a second world to read the crosser's future
+  // from, and the counts of the summary's escape_* keys.
+  std::vector<std::pair<TimeS, diag::Kinematics>> kin_history;
+  std::optional<sim::World> probe;
+  if (opt.trace) probe.emplace(simulator.scenario());
+  diag::EscapeLimits escape_limits;
+  escape_limits.a_max = planner_params.core.a_max;
+  escape_limits.j_max = planner_params.core.j_max;
+  escape_limits.v_max = planner_params.core.v_max;
+  escape_limits.z_min = planner_params.core.z_min;
+  long escape_never_seen = 0, escape_none = 0, escape_lost_before_report = 0, escape_open_at_report = 0;
   std::FILE* log = opt.log.empty() ? nullptr : std::fopen(opt.log.c_str(), "w");
   if (log)
     std::fprintf(log, "t,x,y,z,vx,vy,vz,status,vdx,vdy,vdz,wpx,wpy,wpz,considered,dropped,t_v,yaw,collisions\n");
@@ -478,6 +497,8 @@ int main(int argc, char** argv) {
     }
     if (out.frame) {
       if (opt.trace) {  // only the collision trace reports how long an obstacle was known
+        const VehicleState tv = simulator.true_state();
+        kin_history.push_back({now, diag::Kinematics{tv.p, tv.v, tv.a}});
         std::map<std::uint32_t, TimeS> still;
         for (const auto& o : simulator.oracle().obstacles) {
           const auto it = known_since.find(o.id);
@@ -547,10 +568,12 @@ int main(int argc, char** argv) {
               if ((o.position - g.centroid).head<2>().norm() > 0.5) continue;
               if (!e.seen && !o.from_static_map) {
                 e.seen = true;
+                e.t_seen = now;
                 seen_delays.push_back(now - e.t_enter);
               }
               if (o.cls == ObstacleClass::kDynamic || o.velocity.norm() > 0.3) {
                 e.reported = true;
+                e.t_reported = now;
                 detect_delays.push_back(now - e.t_enter);
                 break;
               }
@@ -722,6 +745,50 @@ int main(int argc, char** argv) {
         const auto& f = first_sight[c.obstacle_id];
         std::printf("first_sight=(range %.2f bearing %.0f speed %.2f) ", f[0], f[1], f[2]);
       }
+      // Could the vehicle still have got out of the way (escape.hpp)? From its true state
+      // at each frame since the crosser came into the view (this continuous presence in
+      // the oracle set), the crosser's true future to 1 s past the contact: `window` is
+      // how long after that sight an escape still existed (-1: none even then). With
+      // --pipeline, `seen_after` / `moving_after`: when perception first reported it
+      // (any class) / as moving, after the same sight (-1: not in this presence).
+      if (c.obstacle_id != 0) {
+        if (ks == known_since.end()) {
+          ++escape_never_seen;
+          std::printf("escape=(never_seen) ");
+        } else {
+          const TimeS t_sight = ks->second;
+          const diag::ObstaclePath path = diag::sample_obstacle_path(*probe, c.obstacle_id, t_sight, c.t + 1.0);
+          double window = -1;
+          for (const auto& [t, k] : kin_history) {
+            if (t < t_sight - 1e-9) continue;
+            if (t > c.t || !diag::escape_exists(k, t, path, simulator.scenario().vehicle_radius, escape_limits))
+              break;
+            window = t - t_sight;
+          }
+          // An escape counts as open at the report when it still existed a frame after it
+          // (the planner's step and the setpoint's way to the controller take about that).
+          const double frame_dt = 1.0 / simulator.scenario().camera.fps;
+          double t_info = t_sight;  // when the planner first had it: the oracle at sight
+          double seen_after = -1, moving_after = -1;
+          if (opt.pipeline) {
+            t_info = -1;
+            const auto e = episodes.find(c.obstacle_id);
+            if (e != episodes.end() && e->second.t_seen >= t_sight - 1e-9) {
+              seen_after = e->second.t_seen - t_sight;
+              t_info = e->second.t_seen;
+            }
+            if (e != episodes.end() && e->second.t_reported >= t_sight - 1e-9)
+              moving_after = e->second.t_reported - t_sight;
+          }
+          if (window < 0)
+            ++escape_none;
+          else if (t_info < 0 || t_info - t_sight + frame_dt > window + 1e-9)
+            ++escape_lost_before_report;
+          else
+            ++escape_open_at_report;
+          std::printf("escape=(window %.2f seen_after %.2f moving_after %.2f) ", window, seen_after, moving_after);
+        }
+      }
       std::printf("t=%.2f id=%u known_for=%.2f rel=(%.2f,%.2f,%.2f) v_obs=(%.2f,%.2f) yaw=%.0f "
                   "p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "
                   "considered=%d dropped=%d prepared=%zu\n", c.t, c.obstacle_id, known_for, rel.x(),
@@ -752,7 +819,7 @@ int main(int argc, char** argv) {
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
               "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f obs_along_ratio_p50=%.3f "
               "detect_delay_p50=%.3f detect_delay_p90=%.3f detected=%zu undetected=%ld "
-              "along_by_age=%s near_along_by_age=%s seen_delay_p50=%.3f seen_delay_p90=%.3f\n",
+              "along_by_age=%s near_along_by_age=%s seen_delay_p50=%.3f seen_delay_p90=%.3f",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
@@ -764,5 +831,13 @@ int main(int argc, char** argv) {
               median(obs_ratios), median(detect_delays), quantile(detect_delays, 0.9), detect_delays.size(),
               episodes_unreported, by_age(0).c_str(), by_age(kAgeBins).c_str(),
               median(seen_delays), quantile(seen_delays, 0.9));
+  // --trace: the collisions by the escape check: the crosser never in the view; in it,
+  // but no escape even from the state at first sight; an escape until some time after
+  // the sight but not by the planner's first report of it (the oracle's is at sight);
+  // an escape still open at that report.
+  if (opt.trace)
+    std::printf(" escape_never_seen=%ld escape_none=%ld escape_lost_before_report=%ld escape_open_at_report=%ld",
+                escape_never_seen, escape_none, escape_lost_before_report, escape_open_at_report);
+  std::printf("\n");
   return completed && simulator.collisions().empty() ? 0 : 1;
 }
