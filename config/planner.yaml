@@ -35,6 +35,14 @@ second_level_proposals: true  # also project a proposal onto the first other pyr
 transition_check: true      # also check the transition (eq. 16-17, the way while the velocity changes) against the kept boxes moved on at their velocities; a candidate cutting through one is passed over for one that does not, else the one whose contact comes latest (extension). crossing-20 oracle (planner_sim_loop, seeds 101-220 / 221-340): 0.23 / 0.26 collisions a world against 0.38 / 0.38 without
 transition_check_dt: 0.04   # s, sampling step of that check
 transition_check_max: 24    # candidates passed over at most (then the latest contact among them): bounds the step time with many obstacles
+evasive_check: false        # while escaping (inside an inflated box), the chosen way (transition, then v_des) flown for evasive_horizon_s against the kept
+                            # inflated boxes moved on at their velocities; when it comes closer than evasive_clearance_m (or deeper into the box it is in), the
+                            # cheapest candidate whose way keeps that clearance instead (the proposals, 26 directions at v_max and v_max / 2, hovering), else the
+                            # one with the most (extension). Off: crossing-20 pipeline flights 0.583 -> 0.550 collisions a world on seeds 2001-2240
+                            # (-0.033 +- 0.054), 0.675 -> 0.517 on 1001-1120 (a high draw), oracle +0.002 +- 0.005 over 1,200 worlds: not shown to help
+evasive_horizon_s: 1.5      # s
+evasive_clearance_m: 0.1    # m, to the inflated boxes (r_safe, and the dynamic margin for perceived movers)
+evasive_dt: 0.05            # s, sampling step of the way
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
 view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than this from w_p is "blind"
 blind_speed: 0.15           # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. Turning nearly in place keeps the vehicle out of the crossers' band until its camera faces the way. crossing-20 oracle at v_max 3.5 (planner_sim_loop, seeds 101-220): 0.32 collisions a world; 0.25: 0.28; 0.1: 0.23 but v_mean 2.24; at v_max 3.0: 0.5 gave 0.73 (v_mean 2.25), 0.25 0.42 (2.20), 0.1 0.33 (2.06)

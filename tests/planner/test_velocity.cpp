@@ -347,3 +347,74 @@ TEST(PlannerVelocity, VelocityMarginKeepsClearOfAMoverWhoseVelocityIsUncertain) 
   const Vector3d n = Vector3d(-1, r.v_des.y() > 0 ? 6 : -6, 0).normalized();
   EXPECT_NEAR(n.dot(r.v_des) - n.dot(exact.v_des), 0.5, 1e-5);
 }
+
+namespace {
+// Signed distance from q to box [lo, hi] (negative inside).
+double box_signed(const Vector3d& q, const Vector3d& lo, const Vector3d& hi) {
+  const Vector3d out = (lo - q).cwiseMax(q - hi);
+  return out.maxCoeff() > 0 ? out.cwiseMax(0.0).norm() : out.maxCoeff();
+}
+// The worst clearance over [0, H] of a plan's way (transition, then v_des) from the
+// vehicle's sphere of radius r to a raw box moving at v_obs (flown here, not by the planner).
+double way_worst(const VelocityPlanner& vp, const VelocityPlanInput& in, const Vector3d& v_des, const Vector3d& c,
+                 const Vector3d& half, const Vector3d& v_obs, double r, double H) {
+  const MotionPrimitive tr = vp.transition(in.v_n, in.a_n, v_des);
+  const double T = tr.duration();
+  double worst = 1e9;
+  for (double t = 0; t <= H + 1e-9; t += 0.01) {
+    const Vector3d p = in.p_hat + (t < T ? sample(tr, t).p : Vector3d(sample(tr, T).p + v_des * (t - T)));
+    const Vector3d oc = c + v_obs * t;
+    worst = std::min(worst, box_signed(p, oc - half, oc + half) - r);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(PlannerVelocity, EvasiveCheckReplacesAFaceEscapeThatGoesDeeper) {
+  // GIVEN a crosser 0.5 x 0.5 x 1.8 m at (1, 0) crossing +y at 1 m/s (inflated by r_safe
+  // 0.3: x 0.45-1.55, y -0.55-0.55) and the vehicle at (0.47, 0.30), 0.02 m inside the
+  // -x face, flying +x at 2 m/s into the box
+  PlannerParams params;
+  const Vector3d c(1.0, 0, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 1.0, 0);
+  std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  VelocityPlanInput in = input(obs, Vector3d(0.47, 0.30, 1.2));
+  in.v_n = Vector3d(2, 0, 0);
+  params.evasive_check = false;
+  VelocityPlanner face(params);
+  const auto r0 = face.plan(in);
+  // THEN the face escape backs out by -x at escape_speed, which the jerk limit makes
+  // a way on into the box first
+  ASSERT_EQ(r0.status, VelocityStatus::kEscaping);
+  EXPECT_NEAR(r0.v_des.x(), -params.escape_speed, 1e-5);
+  params.evasive_check = true;
+  VelocityPlanner evasive(params);
+  const auto r1 = evasive.plan(in);
+  EXPECT_EQ(r1.status, VelocityStatus::kEscaping);
+  EXPECT_TRUE(r1.evaded);
+  EXPECT_TRUE(std::isfinite(r1.way_clearance));
+  // AND the way the check takes instead keeps farther from the crosser's own box
+  // (flown here: the raw box, the vehicle's sphere) than the face escape's
+  const double H = params.evasive_horizon_s;
+  const double w0 = way_worst(face, in, r0.v_des, c, half, v_obs, params.r_uav, H);
+  const double w1 = way_worst(evasive, in, r1.v_des, c, half, v_obs, params.r_uav, H);
+  EXPECT_GT(w1, w0 + 0.03) << "face " << w0 << " evasive " << w1;
+  EXPECT_LE(r1.v_des.norm(), params.v_max + 1e-9);
+}
+
+TEST(PlannerVelocity, EvasiveCheckKeepsAFaceEscapeThatGoesNoDeeper) {
+  // GIVEN the same crosser and a hovering vehicle 0.02 m inside its -x face: backing
+  // out by -x goes no deeper
+  PlannerParams params;
+  const Vector3d c(1.0, 0, 1.2), half(0.25, 0.25, 0.9), v_obs(0, 1.0, 0);
+  std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  VelocityPlanInput in = input(obs, Vector3d(0.47, 0.30, 1.2));
+  in.v_n = Vector3d::Zero();
+  params.evasive_check = true;
+  VelocityPlanner vp(params);
+  const auto r = vp.plan(in);
+  // THEN the face escape stands
+  ASSERT_EQ(r.status, VelocityStatus::kEscaping);
+  EXPECT_FALSE(r.evaded);
+  EXPECT_NEAR(r.v_des.x(), -params.escape_speed, 1e-5);
+  EXPECT_GE(r.way_clearance, params.evasive_clearance_m - 1e-9);
+}

@@ -35,6 +35,9 @@ Validation PlannerParams::validate() const {
           require_positive("escape_speed", escape_speed),
           require_range("transition_check_dt", transition_check_dt, 1e-3, 1.0),
           require_range("transition_check_max", transition_check_max, 1, 100000),
+          require_range("evasive_horizon_s", evasive_horizon_s, 0.05, 10.0),
+          require_range("evasive_clearance_m", evasive_clearance_m, 0.0, 5.0),
+          require_range("evasive_dt", evasive_dt, 1e-3, 1.0),
           require_positive("yaw_min_speed", yaw_min_speed),
           require_non_negative("view_half_angle_deg", view_half_angle_deg),
           require_non_negative("blind_speed", blind_speed),
@@ -109,6 +112,10 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("transition_check", p.transition_check);
   r.get("transition_check_dt", p.transition_check_dt);
   r.get("transition_check_max", p.transition_check_max);
+  r.get("evasive_check", p.evasive_check);
+  r.get("evasive_horizon_s", p.evasive_horizon_s);
+  r.get("evasive_clearance_m", p.evasive_clearance_m);
+  r.get("evasive_dt", p.evasive_dt);
   r.get("z_max", p.z_max);
   r.get("proposals_from_current", p.proposals_from_current);
   r.get("current_velocity_weight", p.current_velocity_weight);

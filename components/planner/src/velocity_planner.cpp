@@ -1,6 +1,7 @@
 #include "dynavoid/planner/velocity_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -24,6 +25,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
   cands_.reserve(16 * kReserve);
   order_cands_.reserve(16 * kReserve);
   path_.reserve(kReserve);
+  evade_.reserve(16 * kReserve + 64);
 }
 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
@@ -136,15 +138,87 @@ bool VelocityPlanner::in_band(const MotionPrimitive& tr, const Eigen::Vector3d& 
   return true;
 }
 
+double VelocityPlanner::candidate_cost(const Eigen::Vector3d& v) const {
+  const double w = params_.current_velocity_weight;
+  double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
+  if (use_last_) cost += params_.previous_choice_weight * (v - v_last_).norm();
+  return cost;
+}
+
 void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source) {
   // The reachable set's speed bound here; its altitude band (a transition per
   // candidate, the costly part) only for the candidates the selection reaches.
   if (!within_speed(v)) return;
   const int n = static_cast<int>(order_.size());
-  const double w = params_.current_velocity_weight;
-  double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
-  if (use_last_) cost += params_.previous_choice_weight * (v - v_last_).norm();
-  cands_.push_back(Candidate{v, cost, first_violated(v, n), source});
+  cands_.push_back(Candidate{v, candidate_cost(v), first_violated(v, n), source});
+}
+
+double VelocityPlanner::way_clearance(const Eigen::Vector3d& v, double need) const {
+  const MotionPrimitive tr = transition(v_cur_, a_cur_, v);
+  const double T = std::max(0.0, tr.duration());
+  const Eigen::Vector3d p_T = T > 0 ? sample(tr, T).p : Eigen::Vector3d::Zero();
+  const double H = params_.evasive_horizon_s;
+  const int steps = std::max(1, static_cast<int>(std::ceil(H / params_.evasive_dt)));
+  path_.resize(static_cast<std::size_t>(steps) + 1);
+  for (int i = 0; i <= steps; ++i) {
+    const double t = H * i / steps;
+    path_[static_cast<std::size_t>(i)] = t < T ? sample(tr, t).p : Eigen::Vector3d(p_T + v * (t - T));
+  }
+  double worst = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    auto signed_distance = [&](double t, const Eigen::Vector3d& q_rel) {
+      const double g = base_[k].velocity_margin() * t;
+      const Eigen::Vector3d grow(g, g, 0);
+      const Eigen::Vector3d q = apex_ + q_rel - vobs_[k] * t;  // the box moved on by v_obs t
+      const Eigen::Vector3d out = (lo_[k] - grow - q).cwiseMax(q - hi_[k] - grow);  // > 0: outside on that axis
+      return out.maxCoeff() > 0 ? out.cwiseMax(0.0).norm() : out.maxCoeff();
+    };
+    // A box the vehicle is inside now (escaping) counts by how much deeper the way
+    // goes: no deeper than now reads as the clearance that is enough.
+    const double d0 = signed_distance(0.0, Eigen::Vector3d::Zero());
+    const double offset = d0 < 0 ? need - d0 : 0.0;
+    // Out of reach: the box, moving at most |v_obs| + margin, cannot come within the
+    // needed clearance of a way at most v_max fast.
+    const double reach =
+        (params_.v_max * (1 + params_.solver.speed_margin) + vobs_[k].norm() + base_[k].velocity_margin()) * H;
+    if (d0 > reach + need) continue;
+    for (int i = 0; i <= steps; ++i)
+      worst = std::min(worst, signed_distance(H * i / steps, path_[static_cast<std::size_t>(i)]) + offset);
+  }
+  return worst;
+}
+
+void VelocityPlanner::evade(VelocityPlanResult& res, double need) {
+  res.way_clearance = way_clearance(res.v_des, need);
+  if (res.way_clearance >= need) return;
+  evade_.clear();
+  for (const Candidate& c : cands_) evade_.emplace_back(c.cost, c.v);
+  static const std::array<Eigen::Vector3d, 26> kRing = [] {
+    std::array<Eigen::Vector3d, 26> r;
+    int i = 0;
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) r[static_cast<std::size_t>(i++)] = Eigen::Vector3d(x, y, z).normalized();
+    return r;
+  }();
+  for (const Eigen::Vector3d& d : kRing)
+    for (double s : {params_.v_max, 0.5 * params_.v_max}) evade_.emplace_back(candidate_cost(s * d), s * d);
+  evade_.emplace_back(candidate_cost(Eigen::Vector3d::Zero()), Eigen::Vector3d::Zero());
+  std::stable_sort(evade_.begin(), evade_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  double most = res.way_clearance;
+  Eigen::Vector3d pick = res.v_des;
+  for (const auto& [cost, v] : evade_) {
+    if (!within_speed(v) || !in_band(v)) continue;
+    const double c = way_clearance(v, need);
+    if (c > most) most = c, pick = v;
+    if (c >= need) break;  // the cheapest with enough clearance
+  }
+  if (pick != res.v_des) {
+    res.v_des = pick;
+    res.way_clearance = most;
+    res.evaded = true;
+  }
 }
 
 VelocityPlanner::Selection VelocityPlanner::select(const Eigen::Vector3d& v_prime,
@@ -383,6 +457,7 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
       res.status = VelocityStatus::kEscaping;
       if (obs_[order_[k]].dynamic) res.inside_dynamic = true;
     }
+  if (params_.evasive_check && res.status == VelocityStatus::kEscaping) evade(res, params_.evasive_clearance_m);
   return res;
 }
 

@@ -78,6 +78,21 @@ struct PlannerParams {
   double transition_check_dt = 0.04;   ///< s, sampling step of that check
   int transition_check_max = 24;       ///< candidates passed over at most, then the latest contact
   double z_max = 1e9;                  ///< m, highest altitude a proposal may aim at (extension)
+  /// Evasion (extension): when the choice is an escape (the vehicle inside an inflated
+  /// box) or there is no safe velocity, each candidate's way (its transition, then v_des)
+  /// is flown for evasive_horizon_s against the kept inflated boxes moved on at their
+  /// velocities, the vehicle's box too, and the clearance to the nearest is its worst
+  /// over that time (negative inside). The escape's own choice stays when that clearance
+  /// is at least evasive_clearance_m; else the cheapest candidate (the selection's cost)
+  /// that has it, among the selection's proposals and a ring of 26 directions at v_max and
+  /// v_max / 2 and hovering; else the one with the most. The face escape (eq. 12-15 have
+  /// none) knows only the box's nearest face, not where the mover takes it. false: off
+  /// (the default: crossing-20 flights -0.03 +- 0.05 collisions a world on fresh seeds,
+  /// the oracle +0.002 +- 0.005 over 1,200 worlds; planner README).
+  bool evasive_check = false;
+  double evasive_horizon_s = 1.5;      ///< s, how far each candidate's way is flown
+  double evasive_clearance_m = 0.1;    ///< m, clearance to the inflated boxes that is enough
+  double evasive_dt = 0.05;            ///< s, sampling step of the way
   /// The paper's v_rel is the CURRENT relative velocity v_n - v_obs (section 4.2, Fig. 7):
   /// also project v̂_n - v_obs onto the pyramid sides, not only v'_des - v_obs.
   bool proposals_from_current = true;

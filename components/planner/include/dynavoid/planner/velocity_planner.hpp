@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -61,6 +62,10 @@ struct VelocityPlanResult {
   bool transition_clear = true; ///< the chosen v_des's transition stays out of the kept boxes
   int chosen_obstacle = -1;     ///< index (into input) of the pyramid the choice came from
   bool inside_dynamic = false;  ///< escaping, and one of the boxes the vehicle is inside is a mover's
+  bool evaded = false;          ///< evasive_check replaced the escape's choice
+  /// m, evasive_check: the worst clearance of the chosen way to the moving inflated boxes
+  /// (negative inside); NaN when not evaluated
+  double way_clearance = std::numeric_limits<double>::quiet_NaN();
   double cost = 0;              ///< |v_des - v'_des|, m/s
   bool band_lifted = false;     ///< v'_des was lifted to stay in the altitude band
   double t_v_estimate = 0;      ///< s, last lag estimate (eq. 16 / a_max closed form)
@@ -91,6 +96,11 @@ struct VelocityPlanResult {
 ///     boxes moved on at their velocities; when no candidate's does (at most
 ///     transition_check_max passed over), v'_des if no pyramid forbids it, else the
 ///     candidate whose first contact comes latest.
+///  7. Extension (evasive_check): when escaping (off by default), the worst clearance of the chosen way
+///     (transition, then v_des, over evasive_horizon_s) to every kept inflated box moved
+///     on at its velocity; below evasive_clearance_m the cheapest candidate whose way
+///     has that clearance is taken instead (the selection's candidates, 26 directions at
+///     v_max and v_max / 2, hovering), else the one whose way has the most.
 /// Allocation: buffers are members, reserved once and reused.
 class VelocityPlanner {
  public:
@@ -143,6 +153,15 @@ class VelocityPlanner {
   // Time of the transition's first sample inside such a box; +inf when clear.
   double transition_contact(const MotionPrimitive& tr, int active) const;
   void add_candidate(const Eigen::Vector3d& v, int source);
+  double candidate_cost(const Eigen::Vector3d& v) const;
+  // evasive_check: the worst clearance (m, negative inside) over evasive_horizon_s of the
+  // way to v (transition, then v) to the inflated boxes of every rank, moved on at their
+  // velocities and grown by their velocity margins.
+  // A box the vehicle is inside now counts by how much deeper the way goes (no deeper
+  // reads as `need`).
+  double way_clearance(const Eigen::Vector3d& v, double need) const;
+  // Replaces res.v_des when its way's clearance is under `need` (evasive_check).
+  void evade(VelocityPlanResult& res, double need);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
 
   PlannerParams params_;
@@ -164,6 +183,7 @@ class VelocityPlanner {
   std::vector<int> order_cands_;  // candidate indices in selection order
   int transition_rejected_ = 0;   // of the last select()
   mutable std::vector<Eigen::Vector3d> path_;  // transition samples (transition_contact)
+  std::vector<std::pair<double, Eigen::Vector3d>> evade_;  // evasive_check: (cost, v) in cost order
 };
 
 }  // namespace dynavoid::planner
