@@ -25,7 +25,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
   cands_.reserve(16 * kReserve);
   order_cands_.reserve(16 * kReserve);
   path_.reserve(kReserve);
-  evade_.reserve(16 * kReserve + 64);
+  if (params_.evasive_check) evade_.reserve(16 * kReserve + 64);
 }
 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
