@@ -36,7 +36,8 @@
 // planner's limits (escape.hpp; -1: not even then), and, with --pipeline, when
 // perception first reported it (any class) and as moving; the summary line then ends
 // with the collisions split by that check (escape_never_seen, escape_none,
-// escape_lost_before_report: not open a frame past the first report, escape_open_at_report).
+// escape_lost_before_report: not open a frame past the first report, escape_open_at_report;
+// a contact with the ground is in none of them).
 // --truth-velocity (diagnostic, with --pipeline): each reported obstacle's velocity is
 // replaced by the nearest mover's true velocity (within 0.5 m), to tell the share of
 // velocity errors in the collisions from that of detection and position.
