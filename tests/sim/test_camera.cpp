@@ -138,6 +138,27 @@ TEST(SimCamera, GroundIsOffByDefaultAndRenderedWhenEnabled) {
   EXPECT_NEAR(on.frame().depth_mm[239 * 424 + 212] * 1e-3, 1.2 / slope, 0.002);
 }
 
+TEST(SimCamera, GroundCheckerIsFixedToTheWorld) {
+  // GIVEN the ground on and the vehicle at (x0, 0.5, 1.2) facing +x: the bottom row's
+  // centre pixel sees the ground about 2.08 m ahead of the camera (x0 + 0.1), at y 0.5
+  auto bottom_centre = [](double x0) {
+    Scenario s = one_box(0, "[30, 0, 1.2]");
+    s.vehicle_start = {x0, 0.5, 1.2};
+    SimParams p;
+    p.render.ground = true;
+    Simulator sim(s, p);
+    StepOutputs out;
+    do out = sim.step(); while (!out.frame);
+    return std::array<int, 3>{sim.frame().rgb[3 * (239 * 424 + 212)], sim.frame().rgb[3 * (239 * 424 + 212) + 1],
+                              sim.frame().rgb[3 * (239 * 424 + 212) + 2]};
+  };
+  // WHEN the vehicle moves 1 m along x: the point goes from x 2.18 (cell 2 + 0, even)
+  // to 3.18 (cell 3 + 0, odd), the same orientation and so the same shading
+  const auto even = bottom_centre(0.0), odd = bottom_centre(1.0);
+  // THEN the odd cell is 0.85 of the even one, channel by channel
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(odd[c], 0.85 * even[c], 1.0) << "channel " << c;
+}
+
 TEST(SimCamera, ThreadedRenderEqualsSingleThreaded) {
   Scenario s = load_scenario_from_string(
       "name: t\nseed: 3\nobstacles:\n  - {shape: human, center: [4, 0, 0.875],\n"

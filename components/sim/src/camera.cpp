@@ -206,7 +206,7 @@ void RayCastCamera::shade_rows(int row0, int row1, RgbdFrame& frame, const World
       double base[3];
       Vector3d n;
       if (id == -2) {
-        const Vector3d pw = T_wc_.inverse() * (static_cast<double>(z) * d);
+        const Vector3d pw = T_wc_ * (static_cast<double>(z) * d);  // the hit point in E: the checker is the world's
         const bool odd = (static_cast<long>(std::floor(pw.x())) + static_cast<long>(std::floor(pw.y()))) & 1;
         for (int c = 0; c < 3; ++c) base[c] = render_.ground_color[c] * (odd ? 0.85 : 1.0);
         n = ground_n_cam_;
