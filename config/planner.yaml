@@ -40,6 +40,10 @@ evasive_check: false        # while escaping (inside an inflated box), the chose
                             # cheapest candidate whose way keeps that clearance instead (the proposals, 26 directions at v_max and v_max / 2, hovering), else the
                             # one with the most (extension). Off: crossing-20 pipeline flights 0.583 -> 0.550 collisions a world on seeds 2001-2240
                             # (-0.033 +- 0.054), 0.675 -> 0.517 on 1001-1120 (a high draw), oracle +0.002 +- 0.005 over 1,200 worlds: not shown to help
+evasive_when_avoiding: true # the same check of the chosen way on avoiding steps (outside every inflated box), against every kept box and the dropped
+                            # ones, with no clearance asked beyond the box: a way that enters one is replaced by the cheapest that does not (extension).
+                            # crossing-20: oracle 0.090 -> 0.054 collisions a world (seeds 1001-2200, -0.036 +- 0.009), pipeline 0.583 -> 0.358 (2001-2240,
+                            # -0.225 +- 0.063), v_mean -0.03 m/s; false: off
 evasive_horizon_s: 1.5      # s
 evasive_clearance_m: 0.1    # m, to the inflated boxes (r_safe, and the dynamic margin for perceived movers)
 evasive_dt: 0.05            # s, sampling step of the way

@@ -46,11 +46,13 @@ ObstacleSet make_world(int n, unsigned seed, bool perceived = false) {
   return set;
 }
 
-void run_planner_step(benchmark::State& state, bool transition_check, bool perceived = false) {
+void run_planner_step(benchmark::State& state, bool transition_check, bool perceived = false,
+                      bool evasive = false) {
   const int n = static_cast<int>(state.range(0));
   PlannerParams params;
   params.t_pl_fixed_s = 0.0;
   params.transition_check = transition_check;
+  params.evasive_check = params.evasive_when_avoiding = evasive;
   Planner planner(params);
   std::vector<ObstacleSet> worlds;
   for (unsigned s = 0; s < 16; ++s) worlds.push_back(make_world(n, s + 1, perceived));
@@ -91,6 +93,13 @@ BENCHMARK(BM_PlannerStep)
 // (planner.velocity_margin_sigmas) applies; BM_PlannerStep is its baseline.
 void BM_PlannerStepPerceived(benchmark::State& state) { run_planner_step(state, true, true); }
 BENCHMARK(BM_PlannerStepPerceived)
+    ->Arg(5)->Arg(20)->Arg(50)->Arg(100)
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("p99", p99);
+// The way of each avoiding or escaping choice checked against the moving boxes
+// (planner.evasive_check, evasive_when_avoiding); BM_PlannerStep is its baseline.
+void BM_PlannerStepEvasive(benchmark::State& state) { run_planner_step(state, true, false, true); }
+BENCHMARK(BM_PlannerStepEvasive)
     ->Arg(5)->Arg(20)->Arg(50)->Arg(100)
     ->Unit(benchmark::kMicrosecond)
     ->ComputeStatistics("p99", p99);

@@ -47,6 +47,7 @@ TEST(PlannerVelocity, FreePathKeepsDesiredVelocity) {
 TEST(PlannerVelocity, SingleStaticBoxChoosesMinimalCostSide) {
   // GIVEN the box of PlannerPyramid.FourProposals at (5,0,1.5) and no lag iteration
   PlannerParams params;
+  params.evasive_when_avoiding = false;  // the paper's selection (the extension: EvasiveCheck*)
   params.max_lag_iterations = 0;
   VelocityPlanner vp(params);
   std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1))};
@@ -87,6 +88,7 @@ TEST(PlannerVelocity, ReachabilityRejectsProposalsAboveVmax) {
   // |v_des|^2 = 9 + (n.v'_des)^2 (c^2 - 1) with c = 4/3: y sides 9 + 7/37 > 9,
   // z sides 9 + 0.7 > 9. With v_max = 3 none is reachable.
   PlannerParams params;
+  params.evasive_when_avoiding = false;  // the paper's selection (the extension: EvasiveCheck*)
   params.v_max = 3.0;
   params.max_lag_iterations = 0;
   params.second_level_proposals = false;
@@ -180,6 +182,7 @@ TEST(PlannerVelocity, AltitudeBandRejectsProposalsThatLeaveIt) {
   // GIVEN a wide, low slab ahead (z 1.0-2.0, inflated 0.7-2.3) and the vehicle slightly
   // below its centre: going under it is the cheapest proposal
   PlannerParams params;
+  params.evasive_when_avoiding = false;  // the paper's selection (the extension: EvasiveCheck*)
   params.max_lag_iterations = 0;
   params.z_min = -100;
   std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 3.0, 0.5))};
@@ -331,6 +334,7 @@ TEST(PlannerVelocity, VelocityMarginKeepsClearOfAMoverWhoseVelocityIsUncertain) 
   // GIVEN the box of SingleStaticBoxChoosesMinimalCostSide made a mover of (near) zero
   // velocity, and no lag iteration
   PlannerParams params;
+  params.evasive_when_avoiding = false;  // the paper's selection (the extension: EvasiveCheck*)
   params.max_lag_iterations = 0;
   params.transition_check = false;
   VelocityPlanner vp(params);
@@ -379,6 +383,7 @@ TEST(PlannerVelocity, EvasiveCheckReplacesAFaceEscapeThatGoesDeeper) {
   std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
   VelocityPlanInput in = input(obs, Vector3d(0.47, 0.30, 1.2));
   in.v_n = Vector3d(2, 0, 0);
+  params.evasive_when_avoiding = false;
   params.evasive_check = false;
   VelocityPlanner face(params);
   const auto r0 = face.plan(in);
@@ -417,4 +422,43 @@ TEST(PlannerVelocity, EvasiveCheckKeepsAFaceEscapeThatGoesNoDeeper) {
   EXPECT_FALSE(r.evaded);
   EXPECT_NEAR(r.v_des.x(), -params.escape_speed, 1e-5);
   EXPECT_GE(r.way_clearance, params.evasive_clearance_m - 1e-9);
+}
+
+TEST(PlannerVelocity, EvasiveCheckWhenAvoidingKeepsOffADroppedObstaclesBox) {
+  // GIVEN DenseCaseDropsTheFarthestObstacle's scene with the four small boxes nearer
+  // (5.5, 6, 6.5, 7 m along the rays of the proposals of box A; the z+ one farthest),
+  // so that the choice after dropping the farthest flies into that box within 3 s
+  PlannerParams params;
+  params.max_lag_iterations = 0;
+  params.second_level_proposals = false;
+  params.collision_horizon_s = 20;
+  params.z_min = -100;
+  params.evasive_horizon_s = 3.0;
+  const Vector3d small(0.2, 0.2, 0.2);
+  const Vector3d zc(7.0, 0, 1.5 + 7.0 / 3);
+  std::vector<PlannerObstacle> obs{
+      box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1)),
+      box(zc, small),                                // z+ ray, farthest
+      box(Vector3d(5.5, 5.5 / 6, 1.5), small),       // y+ ray
+      box(Vector3d(6.0, -6.0 / 6, 1.5), small),      // y- ray
+      box(Vector3d(6.5, 0, 1.5 - 6.5 / 3), small),   // z- ray
+  };
+  params.evasive_when_avoiding = false;
+  const VelocityPlanInput in = input(obs);
+  VelocityPlanner off(params);
+  const auto r0 = off.plan(in);
+  ASSERT_EQ(r0.status, VelocityStatus::kDroppedObstacles);
+  // (the chosen way, flown here against the dropped box: into it)
+  const double w0 = way_worst(off, in, r0.v_des, zc, small, Vector3d::Zero(), params.r_uav, 3.0);
+  EXPECT_LT(w0, 0.0);
+  // WHEN the way of the choice is checked on avoiding steps too
+  params.evasive_when_avoiding = true;
+  VelocityPlanner on(params);
+  const auto r1 = on.plan(in);
+  // THEN another is taken whose way keeps out of every inflated box, the dropped one's too
+  EXPECT_TRUE(r1.evaded);
+  EXPECT_GE(r1.way_clearance, 0.0);
+  const double w1 = way_worst(on, in, r1.v_des, zc, small, Vector3d::Zero(), params.r_uav, 3.0);
+  EXPECT_GT(w1, 0.0);
+  EXPECT_LE(r1.v_des.norm(), params.v_max + 1e-9);
 }

@@ -113,6 +113,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("transition_check_dt", p.transition_check_dt);
   r.get("transition_check_max", p.transition_check_max);
   r.get("evasive_check", p.evasive_check);
+  r.get("evasive_when_avoiding", p.evasive_when_avoiding);
   r.get("evasive_horizon_s", p.evasive_horizon_s);
   r.get("evasive_clearance_m", p.evasive_clearance_m);
   r.get("evasive_dt", p.evasive_dt);

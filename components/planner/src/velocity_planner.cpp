@@ -25,7 +25,7 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
   cands_.reserve(16 * kReserve);
   order_cands_.reserve(16 * kReserve);
   path_.reserve(kReserve);
-  if (params_.evasive_check) evade_.reserve(16 * kReserve + 64);
+  if (params_.evasive_check || params_.evasive_when_avoiding) evade_.reserve(16 * kReserve + 64);
 }
 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,
@@ -458,6 +458,7 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
       if (obs_[order_[k]].dynamic) res.inside_dynamic = true;
     }
   if (params_.evasive_check && res.status == VelocityStatus::kEscaping) evade(res, params_.evasive_clearance_m);
+  else if (params_.evasive_when_avoiding) evade(res, 0.0);
   return res;
 }
 

@@ -90,6 +90,15 @@ struct PlannerParams {
   /// (the default: crossing-20 flights -0.03 +- 0.05 collisions a world on fresh seeds,
   /// the oracle +0.002 +- 0.005 over 1,200 worlds; planner README).
   bool evasive_check = false;
+  /// The same check on avoiding steps (a proposal chosen, the vehicle outside every
+  /// inflated box; with or without dropped obstacles), against every box, dropped ones
+  /// too, with no clearance asked beyond the box (the proposals lie on the pyramids,
+  /// tangent to their boxes): a choice whose way enters a box is replaced by the
+  /// cheapest candidate whose way does not, else the one whose way goes least deep.
+  /// Independent of evasive_check. crossing-20 (paired, 2026-12-23): oracle 0.090 ->
+  /// 0.054 collisions a world over 1,200 worlds (-0.036 +- 0.009), full pipeline 0.583
+  /// -> 0.358 on fresh seeds 2001-2240 (-0.225 +- 0.063); false: off.
+  bool evasive_when_avoiding = true;
   double evasive_horizon_s = 1.5;      ///< s, how far each candidate's way is flown
   double evasive_clearance_m = 0.1;    ///< m, clearance to the inflated boxes that is enough
   double evasive_dt = 0.05;            ///< s, sampling step of the way

@@ -100,7 +100,9 @@ struct VelocityPlanResult {
 ///     (transition, then v_des, over evasive_horizon_s) to every kept inflated box moved
 ///     on at its velocity; below evasive_clearance_m the cheapest candidate whose way
 ///     has that clearance is taken instead (the selection's candidates, 26 directions at
-///     v_max and v_max / 2, hovering), else the one whose way has the most.
+///     v_max and v_max / 2, hovering), else the one whose way has the most. With
+///     evasive_when_avoiding (on by default) the same on avoiding steps, against every
+///     box, dropped ones too, asking only that the way stay out of them.
 /// Allocation: buffers are members, reserved once and reused.
 class VelocityPlanner {
  public:
