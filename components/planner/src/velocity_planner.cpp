@@ -153,7 +153,7 @@ void VelocityPlanner::add_candidate(const Eigen::Vector3d& v, int source) {
   cands_.push_back(Candidate{v, candidate_cost(v), first_violated(v, n), source});
 }
 
-double VelocityPlanner::way_clearance(const Eigen::Vector3d& v, double need) const {
+double VelocityPlanner::way_clearance(const Eigen::Vector3d& v, double need, double stop_at) const {
   const MotionPrimitive tr = transition(v_cur_, a_cur_, v);
   const double T = std::max(0.0, tr.duration());
   const Eigen::Vector3d p_T = T > 0 ? sample(tr, T).p : Eigen::Vector3d::Zero();
@@ -184,6 +184,7 @@ double VelocityPlanner::way_clearance(const Eigen::Vector3d& v, double need) con
     if (d0 > reach + need) continue;
     for (int i = 0; i <= steps; ++i)
       worst = std::min(worst, signed_distance(H * i / steps, path_[static_cast<std::size_t>(i)]) + offset);
+    if (worst <= stop_at) return worst;  // the caller needs no more than "at most stop_at"
   }
   return worst;
 }
@@ -210,7 +211,9 @@ void VelocityPlanner::evade(VelocityPlanResult& res, double need) {
   Eigen::Vector3d pick = res.v_des;
   for (const auto& [cost, v] : evade_) {
     if (!within_speed(v) || !in_band(v)) continue;
-    const double c = way_clearance(v, need);
+    // A way no better than the best so far is neither taken nor enough (most < need):
+    // its clearance is wanted only up to that.
+    const double c = way_clearance(v, need, most);
     if (c > most) most = c, pick = v;
     if (c >= need) break;  // the cheapest with enough clearance
   }

@@ -161,7 +161,9 @@ class VelocityPlanner {
   // velocities and grown by their velocity margins.
   // A box the vehicle is inside now counts by how much deeper the way goes (no deeper
   // reads as `need`).
-  double way_clearance(const Eigen::Vector3d& v, double need) const;
+  // It stops once the clearance is at most stop_at (then only that bound is exact).
+  double way_clearance(const Eigen::Vector3d& v, double need,
+                       double stop_at = -std::numeric_limits<double>::infinity()) const;
   // Replaces res.v_des when its way's clearance is under `need` (evasive_check).
   void evade(VelocityPlanResult& res, double need);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
