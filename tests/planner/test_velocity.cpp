@@ -112,23 +112,36 @@ TEST(PlannerVelocity, ReachabilityRejectsProposalsAboveVmax) {
   EXPECT_NEAR(r.v_des.norm(), std::sqrt(9 + 7.0 / 37.0), 1e-5);
 }
 
-TEST(PlannerVelocity, DenseCaseDropsTheFarthestObstacle) {
-  // GIVEN obstacle A ahead (the box of SingleStaticBox) and four small boxes farther
-  // away, each centred on the ray of one of A's proposals (slopes y = +-x/6,
-  // z - 1.5 = +-x/3), at increasing distances 8, 8.5, 9, 9.5 m (the z+ one farthest)
+namespace {
+// The dense scene's parameters: no lag iterations or second-level proposals, a long
+// horizon, no altitude band, the paper's selection.
+PlannerParams dense_params() {
   PlannerParams params;
   params.max_lag_iterations = 0;
   params.second_level_proposals = false;
   params.collision_horizon_s = 20;
   params.z_min = -100;
+  params.evasive_when_avoiding = false;
+  return params;
+}
+// Box A ahead (SingleStaticBox's) and four 0.4 m boxes on the rays of A's proposals
+// (slopes y = +-x/6, z - 1.5 = +-x/3) at these distances along x.
+std::vector<PlannerObstacle> dense_scene(double z_plus, double y_plus, double y_minus, double z_minus) {
   const Vector3d small(0.2, 0.2, 0.2);
-  std::vector<PlannerObstacle> obs{
-      box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1)),
-      box(Vector3d(9.5, 0, 1.5 + 9.5 / 3), small),   // z+ ray, farthest
-      box(Vector3d(8.0, 8.0 / 6, 1.5), small),       // y+ ray
-      box(Vector3d(8.5, -8.5 / 6, 1.5), small),      // y- ray
-      box(Vector3d(9.0, 0, 1.5 - 9.0 / 3), small),   // z- ray
-  };
+  return {box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1)),
+          box(Vector3d(z_plus, 0, 1.5 + z_plus / 3), small),
+          box(Vector3d(y_plus, y_plus / 6, 1.5), small),
+          box(Vector3d(y_minus, -y_minus / 6, 1.5), small),
+          box(Vector3d(z_minus, 0, 1.5 - z_minus / 3), small)};
+}
+}  // namespace
+
+TEST(PlannerVelocity, DenseCaseDropsTheFarthestObstacle) {
+  // GIVEN obstacle A ahead (the box of SingleStaticBox) and four small boxes farther
+  // away, each centred on the ray of one of A's proposals (slopes y = +-x/6,
+  // z - 1.5 = +-x/3), at increasing distances 8, 8.5, 9, 9.5 m (the z+ one farthest)
+  PlannerParams params = dense_params();
+  const std::vector<PlannerObstacle> obs = dense_scene(9.5, 8.0, 8.5, 9.0);
   VelocityPlanner vp(params);
   const auto r = vp.plan(input(obs));
   // THEN every proposal is blocked until the farthest box is dropped; the z+ proposal
@@ -428,21 +441,11 @@ TEST(PlannerVelocity, EvasiveCheckWhenAvoidingKeepsOffADroppedObstaclesBox) {
   // GIVEN DenseCaseDropsTheFarthestObstacle's scene with the four small boxes nearer
   // (5.5, 6, 6.5, 7 m along the rays of the proposals of box A; the z+ one farthest),
   // so that the choice after dropping the farthest flies into that box within 3 s
-  PlannerParams params;
-  params.max_lag_iterations = 0;
-  params.second_level_proposals = false;
-  params.collision_horizon_s = 20;
-  params.z_min = -100;
+  PlannerParams params = dense_params();
   params.evasive_horizon_s = 3.0;
   const Vector3d small(0.2, 0.2, 0.2);
-  const Vector3d zc(7.0, 0, 1.5 + 7.0 / 3);
-  std::vector<PlannerObstacle> obs{
-      box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1)),
-      box(zc, small),                                // z+ ray, farthest
-      box(Vector3d(5.5, 5.5 / 6, 1.5), small),       // y+ ray
-      box(Vector3d(6.0, -6.0 / 6, 1.5), small),      // y- ray
-      box(Vector3d(6.5, 0, 1.5 - 6.5 / 3), small),   // z- ray
-  };
+  const Vector3d zc(7.0, 0, 1.5 + 7.0 / 3);  // the z+ box
+  const std::vector<PlannerObstacle> obs = dense_scene(7.0, 5.5, 6.0, 6.5);
   params.evasive_when_avoiding = false;
   const VelocityPlanInput in = input(obs);
   VelocityPlanner off(params);
