@@ -79,10 +79,10 @@ struct PlannerParams {
   int transition_check_max = 24;       ///< candidates passed over at most, then the latest contact
   double z_max = 1e9;                  ///< m, highest altitude a proposal may aim at (extension)
   /// Evasion (extension): when the choice is an escape (the vehicle inside an inflated
-  /// box) or there is no safe velocity, each candidate's way (its transition, then v_des)
-  /// is flown for evasive_horizon_s against the kept inflated boxes moved on at their
-  /// velocities, the vehicle's box too, and the clearance to the nearest is its worst
-  /// over that time (negative inside). The escape's own choice stays when that clearance
+  /// box), each candidate's way (its transition, then v_des) is flown for
+  /// evasive_horizon_s against the kept inflated boxes moved on at their velocities, and
+  /// the clearance to the nearest is its worst over that time (negative inside; the box
+  /// the vehicle is in counts by how much deeper the way goes). The escape's own choice stays when that clearance
   /// is at least evasive_clearance_m; else the cheapest candidate (the selection's cost)
   /// that has it, among the selection's proposals and a ring of 26 directions at v_max and
   /// v_max / 2 and hovering; else the one with the most. The face escape (eq. 12-15 have
