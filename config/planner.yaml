@@ -44,6 +44,8 @@ evasive_when_avoiding: true # the same check of the chosen way on avoiding steps
                             # ones, with no clearance asked beyond the box: a way that enters one is replaced by the cheapest that does not (extension).
                             # crossing-20: oracle 0.090 -> 0.054 collisions a world (seeds 1001-2200, -0.036 +- 0.009), pipeline 0.583 -> 0.358 (2001-2240,
                             # -0.225 +- 0.063), v_mean -0.03 m/s; false: off
+evasive_when_no_safe: false # the same check of the brake when no velocity is safe (toward the nearest obstacle's velocity): a way into a box is
+                            # replaced by the cheapest that is not, as the brake's target (extension); off: the paper's brake
 evasive_horizon_s: 1.5      # s
 evasive_clearance_m: 0.1    # m, to the inflated boxes (r_safe, and the dynamic margin for perceived movers)
 evasive_dt: 0.05            # s, sampling step of the way
@@ -65,6 +67,8 @@ velocity_margin_sigmas: 2.0  # a perceived mover's velocity is taken as known to
                             # 1.175 -> 0.925 collisions a world (-0.25 +- 0.15), held out 141-260 1.192 -> 0.958 (-0.23 +- 0.15), v_mean
                             # -0.05 m/s; 4: -0.45 +- 0.12 (501-620) at v_mean -0.16 and one world unfinished in 400 s
 velocity_margin_max: 1.0    # m/s, bound on that radius (a new track's filter has s.d. up to 1 m/s)
+unknown_velocity_margin: false  # the same disc for an unknown obstacle reported without a velocity (a track not yet measured), outside the
+                            # static map: a thing first seen is not known to stand still (extension); off: such an obstacle is static, no margin
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 waypoint_margin_m: 0.0      # m, a waypoint is reached (next one taken, or the hover at the last) once the estimate is this much inside the mission tolerance, which the sim and the evaluator judge on the true position (at most half of it); 0: at the tolerance.
                             # 0.05: crossing-20 pipeline (scripts/compare.py flights, seeds 501-620) 0.433 -> 0.600 collisions a world (+0.17 +- 0.09), v_mean -0.06 m/s

@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
       ctx.diag().record_ms("t_opt", 1e3 * res.solver_time_s);
       if (res.fallback_used) ctx.diag().count("solver_fallbacks");
       if (!res.safe) ctx.diag().count("unsafe_steps");
+      if (res.evaded) ctx.diag().count("evaded_steps");
       if (res.status == planner::PlanStatus::kStale) {
         ctx.diag().count("stale_inputs");
         DYNAVOID_WARN_THROTTLED(ctx.throttle(), "stale", "inputs stale (t_pm {:.3f} s, t_dp {:.3f} s): braking to hover",

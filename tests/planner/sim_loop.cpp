@@ -34,7 +34,9 @@
 // angular-rate gate), and escape=(window W seen_after S moving_after M): how long after
 // the crosser came into view the vehicle could still have got out of its way within the
 // planner's limits (escape.hpp; -1: not even then), and, with --pipeline, when
-// perception first reported it (any class) and as moving; the summary line then ends
+// perception first reported it (any class) and as moving; steps_1s=(...): the planner's
+// steps in the second before contact by status, and how many of them the evasive check
+// changed (`evaded`); the summary line then ends
 // with the collisions split by that check (escape_never_seen, escape_none,
 // escape_lost_before_report: not open a frame past the first report, escape_open_at_report;
 // a contact with the ground is in none of them).
@@ -60,6 +62,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -433,9 +436,13 @@ int main(int argc, char** argv) {
   escape_limits.v_max = planner_params.core.v_max;
   escape_limits.z_min = planner_params.core.z_min;
   long escape_never_seen = 0, escape_none = 0, escape_lost_before_report = 0, escape_open_at_report = 0;
+  // --trace: each step's status and whether the evasive check replaced its choice, for
+  // the collision line's `steps_1s` (what the planner did in the second before contact).
+  std::vector<std::tuple<TimeS, planner::PlanStatus, bool>> step_history;
   std::FILE* log = opt.log.empty() ? nullptr : std::fopen(opt.log.c_str(), "w");
   if (log)
-    std::fprintf(log, "t,x,y,z,vx,vy,vz,status,vdx,vdy,vdz,wpx,wpy,wpz,considered,dropped,t_v,yaw,collisions\n");
+    std::fprintf(log, "t,x,y,z,vx,vy,vz,status,vdx,vdy,vdz,wpx,wpy,wpz,considered,dropped,t_v,yaw,collisions,"
+                      "v0x,v0y,v0z,a0x,a0y,a0z,evaded\n");
 
   auto plan = [&](TimeS now) {
     if (auto step = session.plan(now)) {
@@ -446,14 +453,17 @@ int main(int argc, char** argv) {
       no_safe += step->result.status == planner::PlanStatus::kNoSafeVelocity;
       fallbacks += step->result.fallback_used;
       last_plan = step->result;
+      if (opt.trace) step_history.emplace_back(now, step->result.status, step->result.evaded);
       if (log) {
         const auto& r = step->result;
         const VehicleState tr = simulator.true_state();
-        std::fprintf(log, "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%d,%.3f,%.3f,%zu\n", now,
+        const auto& pr = r.primitive;  // its start: the reference the step planned from
+        std::fprintf(log, "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%d,%.3f,%.3f,%zu,"
+                     "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d\n", now,
                      tr.p.x(), tr.p.y(), tr.p.z(), tr.v.x(), tr.v.y(), tr.v.z(), planner::to_string(r.status),
                      r.v_des.x(), r.v_des.y(), r.v_des.z(), r.waypoint.x(), r.waypoint.y(), r.waypoint.z(),
-                     r.obstacles_considered, r.obstacles_dropped, r.primitive.t_v, r.primitive.yaw,
-                     simulator.collisions().size());
+                     r.obstacles_considered, r.obstacles_dropped, pr.t_v, pr.yaw, simulator.collisions().size(),
+                     pr.v0.x(), pr.v0.y(), pr.v0.z(), pr.a0.x(), pr.a0.y(), pr.a0.z(), r.evaded ? 1 : 0);
       }
     }
   };
@@ -789,6 +799,19 @@ int main(int argc, char** argv) {
             ++escape_open_at_report;
           std::printf("escape=(window %.2f seen_after %.2f moving_after %.2f) ", window, seen_after, moving_after);
         }
+      }
+      if (opt.trace) {  // the steps of the second before contact, by status
+        int by[8] = {0}, evaded = 0;
+        for (auto it = step_history.rbegin(); it != step_history.rend() && std::get<0>(*it) > c.t - 1.0; ++it) {
+          if (std::get<0>(*it) > c.t) continue;
+          ++by[static_cast<int>(std::get<1>(*it)) & 7];
+          evaded += std::get<2>(*it) ? 1 : 0;
+        }
+        using PS = planner::PlanStatus;
+        std::printf("steps_1s=(free %d avoiding %d dropped %d escaping %d no_safe %d evaded %d) ",
+                    by[static_cast<int>(PS::kFree)], by[static_cast<int>(PS::kAvoiding)],
+                    by[static_cast<int>(PS::kDroppedObstacles)], by[static_cast<int>(PS::kEscaping)],
+                    by[static_cast<int>(PS::kNoSafeVelocity)], evaded);
       }
       std::printf("t=%.2f id=%u known_for=%.2f rel=(%.2f,%.2f,%.2f) v_obs=(%.2f,%.2f) yaw=%.0f "
                   "p=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) status=%s v_des=(%.2f,%.2f,%.2f) "

@@ -138,6 +138,11 @@ TEST(PlannerParams, ShippedConfigFileLoadsAndValidates) {
   EXPECT_DOUBLE_EQ(p.dynamic_margin_m, d.dynamic_margin_m);
   EXPECT_DOUBLE_EQ(p.velocity_margin_sigmas, d.velocity_margin_sigmas);
   EXPECT_DOUBLE_EQ(p.velocity_margin_max, d.velocity_margin_max);
+  EXPECT_EQ(p.unknown_velocity_margin, d.unknown_velocity_margin);
+  EXPECT_EQ(p.evasive_check, d.evasive_check);
+  EXPECT_EQ(p.evasive_when_avoiding, d.evasive_when_avoiding);
+  EXPECT_EQ(p.evasive_when_no_safe, d.evasive_when_no_safe);
+  EXPECT_DOUBLE_EQ(p.evasive_horizon_s, d.evasive_horizon_s);
   EXPECT_DOUBLE_EQ(p.look_deg, d.look_deg);
   EXPECT_DOUBLE_EQ(p.look_rate, d.look_rate);
   EXPECT_DOUBLE_EQ(p.look_min_blind_s, d.look_min_blind_s);

@@ -143,6 +143,49 @@ TEST(PlannerStep, VelocityMarginFromTheMoversHorizontalVelocityCovariance) {
   for (const auto& o : paper.prepared_obstacles()) EXPECT_EQ(o.velocity_margin, 0.0);
 }
 
+TEST(PlannerStep, UnknownVelocityMarginForATrackNotYetMeasured) {
+  // GIVEN a perceived obstacle of class unknown without a velocity (a new track, its
+  // filter's velocity variance 0.25 on the diagonal), the same from the static map,
+  // and a static one with the same covariance; 2 standard deviations, at most 0.8
+  PlannerParams p = fixed_params();
+  p.velocity_margin_sigmas = 2;
+  p.velocity_margin_max = 0.8;
+  ObstacleSet obs;
+  obs.stamp = 9.95;
+  Obstacle fresh = with_covariance(obstacle(Vector3d(5, 3, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero()), 0.25);
+  fresh.cls = ObstacleClass::kUnknown;
+  Obstacle mapped = fresh;
+  mapped.aabb_min.y() -= 6;
+  mapped.aabb_max.y() -= 6;
+  mapped.from_static_map = true;
+  obs.obstacles = {fresh, mapped,
+                   with_covariance(obstacle(Vector3d(6, 4, 1), Vector3d(0.25, 0.25, 0.9), Vector3d::Zero()), 0.25)};
+  const auto margins = [&](const PlannerParams& params) {
+    Planner planner(params);
+    step_from_origin(planner, obs);
+    std::vector<double> m;
+    for (const auto& o : planner.prepared_obstacles()) m.push_back(o.velocity_margin);
+    return m;
+  };
+  // WHEN unknown_velocity_margin is off (the default), none has a margin
+  p.unknown_velocity_margin = false;
+  const auto off = margins(p);
+  ASSERT_EQ(off.size(), 3u);
+  for (double m : off) EXPECT_EQ(m, 0.0);
+  // THEN on, the unknown track's is 2 x 0.5 bounded to 0.8; the mapped and the static
+  // obstacle have none, and the unknown one still moves at zero
+  p.unknown_velocity_margin = true;
+  Planner planner(p);
+  step_from_origin(planner, obs);
+  const auto& prepared = planner.prepared_obstacles();
+  ASSERT_EQ(prepared.size(), 3u);
+  EXPECT_NEAR(prepared[0].velocity_margin, 0.8, 1e-12);
+  EXPECT_EQ(prepared[0].velocity, Vector3d::Zero());
+  EXPECT_FALSE(prepared[0].dynamic);
+  EXPECT_EQ(prepared[1].velocity_margin, 0.0);
+  EXPECT_EQ(prepared[2].velocity_margin, 0.0);
+}
+
 TEST(PlannerStep, StaleObstaclesBrakeToHover) {
   // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s, j_max 20
   PlannerParams p = fixed_params();

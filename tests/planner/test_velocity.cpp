@@ -465,3 +465,38 @@ TEST(PlannerVelocity, EvasiveCheckWhenAvoidingKeepsOffADroppedObstaclesBox) {
   EXPECT_GT(w1, 0.0);
   EXPECT_LE(r1.v_des.norm(), params.v_max + 1e-9);
 }
+
+TEST(PlannerVelocity, EvasiveCheckWhenNoVelocityIsSafeSidestepsInsteadOfBraking) {
+  // GIVEN ReachabilityRejectsProposalsAboveVmax's scene: the box coming head-on at
+  // 4 m/s, the vehicle flying at it at 3 m/s, v_max 3: no proposal is reachable
+  PlannerParams params;
+  params.evasive_when_avoiding = false;
+  params.v_max = 3.0;
+  params.max_lag_iterations = 0;
+  params.second_level_proposals = false;
+  const Vector3d c(5, 0, 1.5), half(0.5, 0.4, 1.1), v_obs(-4, 0, 0);
+  const std::vector<PlannerObstacle> obs{box(c, half, v_obs)};
+  const VelocityPlanInput in = input(obs);
+  const double H = params.evasive_horizon_s;
+  VelocityPlanner paper(params);
+  const auto r0 = paper.plan(in);
+  ASSERT_EQ(r0.status, VelocityStatus::kNoSafeVelocity);
+  EXPECT_FALSE(r0.evaded);
+  // (the planner's brake, toward the box's velocity capped at v_max: into the box)
+  const double w0 = way_worst(paper, in, Vector3d(-3, 0, 0), c, half, v_obs, params.r_uav, H);
+  EXPECT_LT(w0, 0.0);
+  // WHEN the brake's way is checked too
+  params.evasive_when_no_safe = true;
+  VelocityPlanner evasive(params);
+  const auto r1 = evasive.plan(in);
+  // THEN it is still a no-safe step, with a side step as the target whose way goes far
+  // less deep (here 0.08 m within r_uav of the box against the brake's 0.65: no way of
+  // the ring keeps clear at this range)
+  EXPECT_EQ(r1.status, VelocityStatus::kNoSafeVelocity);
+  EXPECT_FALSE(r1.safe);
+  ASSERT_TRUE(r1.evaded);
+  const double w1 = way_worst(evasive, in, r1.v_des, c, half, v_obs, params.r_uav, H);
+  EXPECT_GT(w1, w0 + 0.5) << "brake " << w0 << " evasive " << w1;
+  EXPECT_GT(std::abs(r1.v_des.y()) + std::abs(r1.v_des.z()), 1.0);  // a side step, not a brake
+  EXPECT_LE(r1.v_des.norm(), params.v_max + 1e-9);
+}

@@ -114,6 +114,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("transition_check_max", p.transition_check_max);
   r.get("evasive_check", p.evasive_check);
   r.get("evasive_when_avoiding", p.evasive_when_avoiding);
+  r.get("evasive_when_no_safe", p.evasive_when_no_safe);
   r.get("evasive_horizon_s", p.evasive_horizon_s);
   r.get("evasive_clearance_m", p.evasive_clearance_m);
   r.get("evasive_dt", p.evasive_dt);
@@ -131,6 +132,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("dynamic_margin_m", p.dynamic_margin_m);
   r.get("velocity_margin_sigmas", p.velocity_margin_sigmas);
   r.get("velocity_margin_max", p.velocity_margin_max);
+  r.get("unknown_velocity_margin", p.unknown_velocity_margin);
   r.get("yaw_scan_deg", p.yaw_scan_deg);
   r.get("yaw_scan_period_s", p.yaw_scan_period_s);
   r.get("unknown_with_velocity_dynamic", p.unknown_with_velocity_dynamic);

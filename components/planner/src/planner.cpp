@@ -176,7 +176,11 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
       po.box_min -= m;
       po.box_max += m;
     }
-    if (po.dynamic && params_.velocity_margin_sigmas > 0 && o.covariance.allFinite()) {
+    // With unknown_velocity_margin, also an unknown obstacle not yet given a velocity.
+    const bool unmeasured = params_.unknown_velocity_margin && mode_ == PlannerMode::kDynamic &&
+                            o.cls == ObstacleClass::kUnknown && !o.from_static_map && !po.dynamic &&
+                            !o.covariance.isZero();
+    if ((po.dynamic || unmeasured) && params_.velocity_margin_sigmas > 0 && o.covariance.allFinite()) {
       // The filter's horizontal velocity uncertainty: the largest eigenvalue of [vx vy].
       const double a = o.covariance(3, 3), b = o.covariance(4, 4), c = o.covariance(3, 4);
       const double lambda = 0.5 * (a + b) + std::sqrt(0.25 * (a - b) * (a - b) + c * c);
@@ -250,9 +254,12 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
 
   if (vp.status == VelocityStatus::kNoSafeVelocity) {
     // Brake toward zero relative velocity w.r.t. the nearest obstacle.
+    // With evasive_when_no_safe, toward the target whose way the evasive check found clear.
     Eigen::Vector3d v_target = Eigen::Vector3d::Zero();
     if (!prepared_.empty()) v_target = prepared_[velocity_.index_of_rank(0)].velocity;
+    if (vp.evaded) v_target = vp.v_des;
     brake_to(v_target, PlanStatus::kNoSafeVelocity);
+    r.evaded = vp.evaded;
     r.safe = false;
     r.lag_converged = false;
     return r;
@@ -267,6 +274,7 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
   }
   r.safe = vp.safe;
   r.v_des = vp.v_des;
+  r.evaded = vp.evaded;
   last_v_des_ = vp.v_des;
   last_v_des_t_ = now;
 

@@ -420,6 +420,14 @@ VelocityPlanResult VelocityPlanner::plan(const VelocityPlanInput& in) {
     res.status = VelocityStatus::kNoSafeVelocity;
     res.safe = false;
     res.lag_converged = false;
+    if (params_.evasive_when_no_safe) {
+      // The planner's brake: toward the nearest obstacle's velocity (zero relative
+      // velocity), at most v_max; evade() checks its way and may give another target.
+      Eigen::Vector3d v = n > 0 ? vobs_[0] : Eigen::Vector3d::Zero();
+      if (v.norm() > params_.v_max) v *= params_.v_max / v.norm();
+      res.v_des = v;
+      evade(res, 0.0);
+    }
     return res;
   }
 

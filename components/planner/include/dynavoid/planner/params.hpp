@@ -99,6 +99,11 @@ struct PlannerParams {
   /// 0.054 collisions a world over 1,200 worlds (-0.036 +- 0.009), full pipeline 0.583
   /// -> 0.358 on fresh seeds 2001-2240 (-0.225 +- 0.063); false: off.
   bool evasive_when_avoiding = true;
+  /// The same check when no candidate is safe (kNoSafeVelocity): the brake toward the
+  /// nearest obstacle's velocity is the choice checked, and the cheapest candidate whose
+  /// way stays out of every box (else the least deep) becomes the brake's target.
+  /// false: the paper's brake (planner README, "Evasion when no velocity is safe").
+  bool evasive_when_no_safe = false;
   double evasive_horizon_s = 1.5;      ///< s, how far each candidate's way is flown
   double evasive_clearance_m = 0.1;    ///< m, clearance to the inflated boxes that is enough
   double evasive_dt = 0.05;            ///< s, sampling step of the way
@@ -154,6 +159,12 @@ struct PlannerParams {
   /// uncertain, and its filter says so. 0: off (the paper).
   double velocity_margin_sigmas = 2.0;
   double velocity_margin_max = 1.0;  ///< m/s, bound on that radius
+  /// The same velocity disc for an obstacle of class unknown reported without a
+  /// velocity (a track perception has seen but not yet measured: its filter's velocity
+  /// s.d. is that of a new track), outside the static map; its velocity stays zero. A
+  /// thing seen for the first time is not known to stand still (extension). false: such
+  /// an obstacle is static with no margin (planner README, "Unknown obstacles").
+  bool unknown_velocity_margin = false;
   SolverParams solver;
   FrontEndParams frontend;
 

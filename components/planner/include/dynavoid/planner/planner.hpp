@@ -47,6 +47,7 @@ struct PlanResult {
   double step_time_s = 0;         ///< wall time of this step
   double solver_time_s = 0;       ///< t_opt, wall time of the primitive solve
   bool fallback_used = false;     ///< closed-form t_v used instead of NLopt
+  bool evaded = false;            ///< the evasive check replaced the selection's choice
   int solver_evaluations = 0;
   bool waypoint_direct = true;    ///< front-end found the goal direction free
 };

@@ -49,7 +49,9 @@ enum class VelocityStatus : std::uint8_t {
 
 struct VelocityPlanResult {
   Eigen::Vector3d v_des_prime = Eigen::Vector3d::Zero();  ///< v'_des (Alg. 2 line 1)
-  Eigen::Vector3d v_des = Eigen::Vector3d::Zero();        ///< planned v_des
+  /// planned v_des; with kNoSafeVelocity v'_des, or with evasive_when_no_safe the brake's
+  /// target (the nearest obstacle's velocity, or what evade() put in its place: evaded)
+  Eigen::Vector3d v_des = Eigen::Vector3d::Zero();
   VelocityStatus status = VelocityStatus::kFree;
   bool safe = true;             ///< v_des passed the check against the kept obstacles
   bool lag_converged = true;    ///< Alg. 2 lines 13-16 ended with a safe v_des
@@ -62,8 +64,8 @@ struct VelocityPlanResult {
   bool transition_clear = true; ///< the chosen v_des's transition stays out of the kept boxes
   int chosen_obstacle = -1;     ///< index (into input) of the pyramid the choice came from
   bool inside_dynamic = false;  ///< escaping, and one of the boxes the vehicle is inside is a mover's
-  bool evaded = false;          ///< evasive_check replaced the escape's choice
-  /// m, evasive_check: the worst clearance of the chosen way to the moving inflated boxes
+  bool evaded = false;          ///< evade() replaced the selection's choice
+  /// m, evade(): the worst clearance of the chosen way to the moving inflated boxes
   /// (negative inside); NaN when not evaluated
   double way_clearance = std::numeric_limits<double>::quiet_NaN();
   double cost = 0;              ///< |v_des - v'_des|, m/s
