@@ -44,8 +44,9 @@ evasive_when_avoiding: true # the same check of the chosen way on avoiding steps
                             # ones, with no clearance asked beyond the box: a way that enters one is replaced by the cheapest that does not (extension).
                             # crossing-20: oracle 0.090 -> 0.054 collisions a world (seeds 1001-2200, -0.036 +- 0.009), pipeline 0.583 -> 0.358 (2001-2240,
                             # -0.225 +- 0.063), v_mean -0.03 m/s; false: off
-evasive_when_no_safe: false # the same check of the brake when no velocity is safe (toward the nearest obstacle's velocity): a way into a box is
-                            # replaced by the cheapest that is not, as the brake's target (extension); off: the paper's brake
+evasive_when_no_safe: true  # the same check of the brake when no velocity is safe (toward the nearest obstacle's velocity): a way into a box is
+                            # replaced by the cheapest that is not, as the brake's target (extension). crossing-20: oracle 0.054 -> 0.050 collisions
+                            # a world (seeds 1001-2200, -0.004 +- 0.002), pipeline 0.358 -> 0.333 (2001-2240, -0.025 +- 0.018); false: the paper's brake
 evasive_horizon_s: 1.5      # s
 evasive_clearance_m: 0.1    # m, to the inflated boxes (r_safe, and the dynamic margin for perceived movers)
 evasive_dt: 0.05            # s, sampling step of the way

@@ -186,6 +186,40 @@ TEST(PlannerStep, UnknownVelocityMarginForATrackNotYetMeasured) {
   EXPECT_EQ(prepared[2].velocity_margin, 0.0);
 }
 
+TEST(PlannerStep, NoSafeVelocityBrakesTowardTheEvasiveTarget) {
+  // GIVEN PlannerVelocity.ReachabilityRejectsProposalsAboveVmax's scene: a box coming
+  // head-on at 4 m/s 5 m ahead of the vehicle flying at it at 3 m/s, v_max 3: no
+  // proposal is reachable
+  PlannerParams p = fixed_params();
+  p.v_max = 3.0;
+  p.max_lag_iterations = 0;
+  p.second_level_proposals = false;
+  p.evasive_when_avoiding = false;
+  ObstacleSet obs;
+  obs.stamp = 9.95;
+  obs.obstacles.push_back(obstacle(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1), Vector3d(-4, 0, 0)));
+  // WHEN the brake is the paper's, THEN it aims at the box's velocity, capped at v_max
+  p.evasive_when_no_safe = false;
+  Planner paper(p);
+  const PlanResult r0 = paper.step(state_at(Vector3d(0, 0, 1.5), Vector3d(3, 0, 0), 9.95), obs,
+                                   Vector3d(20, 0, 1.5), 10.0, 0.0);
+  ASSERT_EQ(r0.status, PlanStatus::kNoSafeVelocity);
+  EXPECT_FALSE(r0.evaded);
+  EXPECT_NEAR((r0.v_des - Vector3d(-3, 0, 0)).norm(), 0, 1e-9);
+  // AND with the evasive check (the default) it is still a no-safe brake, toward a side
+  // step whose way the check found better, with the primitive ending at that velocity
+  p.evasive_when_no_safe = true;
+  Planner evasive(p);
+  const PlanResult r1 = evasive.step(state_at(Vector3d(0, 0, 1.5), Vector3d(3, 0, 0), 9.95), obs,
+                                     Vector3d(20, 0, 1.5), 10.0, 0.0);
+  ASSERT_EQ(r1.status, PlanStatus::kNoSafeVelocity);
+  EXPECT_FALSE(r1.safe);
+  EXPECT_TRUE(r1.evaded);
+  EXPECT_GT(std::abs(r1.v_des.y()) + std::abs(r1.v_des.z()), 1.0);
+  EXPECT_LE(r1.v_des.norm(), p.v_max + 1e-9);
+  EXPECT_NEAR((r1.primitive.v_des - r1.v_des).norm(), 0, 1e-9);
+}
+
 TEST(PlannerStep, StaleObstaclesBrakeToHover) {
   // GIVEN obstacles 2 s old (timeout 0.5 s), vehicle at 3 m/s, j_max 20
   PlannerParams p = fixed_params();

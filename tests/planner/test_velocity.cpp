@@ -471,6 +471,7 @@ TEST(PlannerVelocity, EvasiveCheckWhenNoVelocityIsSafeSidestepsInsteadOfBraking)
   // 4 m/s, the vehicle flying at it at 3 m/s, v_max 3: no proposal is reachable
   PlannerParams params;
   params.evasive_when_avoiding = false;
+  params.evasive_when_no_safe = false;  // the paper's brake first
   params.v_max = 3.0;
   params.max_lag_iterations = 0;
   params.second_level_proposals = false;
@@ -485,7 +486,7 @@ TEST(PlannerVelocity, EvasiveCheckWhenNoVelocityIsSafeSidestepsInsteadOfBraking)
   // (the planner's brake, toward the box's velocity capped at v_max: into the box)
   const double w0 = way_worst(paper, in, Vector3d(-3, 0, 0), c, half, v_obs, params.r_uav, H);
   EXPECT_LT(w0, 0.0);
-  // WHEN the brake's way is checked too
+  // WHEN the brake's way is checked too (the default)
   params.evasive_when_no_safe = true;
   VelocityPlanner evasive(params);
   const auto r1 = evasive.plan(in);

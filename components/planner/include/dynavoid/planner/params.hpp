@@ -102,8 +102,10 @@ struct PlannerParams {
   /// The same check when no candidate is safe (kNoSafeVelocity): the brake toward the
   /// nearest obstacle's velocity is the choice checked, and the cheapest candidate whose
   /// way stays out of every box (else the least deep) becomes the brake's target.
-  /// false: the paper's brake (planner README, "Evasion when no velocity is safe").
-  bool evasive_when_no_safe = false;
+  /// crossing-20 (paired, 2026-12-23): oracle 0.054 -> 0.050 collisions a world over
+  /// 1,200 worlds (-0.004 +- 0.002), pipeline 0.358 -> 0.333 on seeds 2001-2240 (-0.025
+  /// +- 0.018). false: the paper's brake (planner README, "Evasion when no velocity is safe").
+  bool evasive_when_no_safe = true;
   double evasive_horizon_s = 1.5;      ///< s, how far each candidate's way is flown
   double evasive_clearance_m = 0.1;    ///< m, clearance to the inflated boxes that is enough
   double evasive_dt = 0.05;            ///< s, sampling step of the way

@@ -104,7 +104,8 @@ struct VelocityPlanResult {
 ///     has that clearance is taken instead (the selection's candidates, 26 directions at
 ///     v_max and v_max / 2, hovering), else the one whose way has the most. With
 ///     evasive_when_avoiding (on by default) the same on avoiding steps, against every
-///     box, dropped ones too, asking only that the way stay out of them.
+///     box, dropped ones too, asking only that the way stay out of them; with
+///     evasive_when_no_safe (on by default) the same for the no-safe brake's target.
 /// Allocation: buffers are members, reserved once and reused.
 class VelocityPlanner {
  public:
