@@ -198,20 +198,20 @@ TEST(PlannerStep, NoSafeVelocityBrakesTowardTheEvasiveTarget) {
   ObstacleSet obs;
   obs.stamp = 9.95;
   obs.obstacles.push_back(obstacle(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1), Vector3d(-4, 0, 0)));
+  const auto step = [&](bool evasive) {
+    p.evasive_when_no_safe = evasive;
+    Planner planner(p);
+    return planner.step(state_at(Vector3d(0, 0, 1.5), Vector3d(3, 0, 0), 9.95), obs, Vector3d(20, 0, 1.5),
+                        10.0, 0.0);
+  };
   // WHEN the brake is the paper's, THEN it aims at the box's velocity, capped at v_max
-  p.evasive_when_no_safe = false;
-  Planner paper(p);
-  const PlanResult r0 = paper.step(state_at(Vector3d(0, 0, 1.5), Vector3d(3, 0, 0), 9.95), obs,
-                                   Vector3d(20, 0, 1.5), 10.0, 0.0);
+  const PlanResult r0 = step(false);
   ASSERT_EQ(r0.status, PlanStatus::kNoSafeVelocity);
   EXPECT_FALSE(r0.evaded);
   EXPECT_NEAR((r0.v_des - Vector3d(-3, 0, 0)).norm(), 0, 1e-9);
   // AND with the evasive check (the default) it is still a no-safe brake, toward a side
   // step whose way the check found better, with the primitive ending at that velocity
-  p.evasive_when_no_safe = true;
-  Planner evasive(p);
-  const PlanResult r1 = evasive.step(state_at(Vector3d(0, 0, 1.5), Vector3d(3, 0, 0), 9.95), obs,
-                                     Vector3d(20, 0, 1.5), 10.0, 0.0);
+  const PlanResult r1 = step(true);
   ASSERT_EQ(r1.status, PlanStatus::kNoSafeVelocity);
   EXPECT_FALSE(r1.safe);
   EXPECT_TRUE(r1.evaded);
