@@ -254,7 +254,8 @@ PlanResult Planner::step_impl(const VehicleState& state, const ObstacleSet& obst
 
   if (vp.status == VelocityStatus::kNoSafeVelocity) {
     // Brake toward zero relative velocity w.r.t. the nearest obstacle.
-    // With evasive_when_no_safe, toward the target whose way the evasive check found clear.
+    // With evasive_when_no_safe, toward the target the evasive check put in its place (a
+    // way clear of the boxes, else the least deep), when the brake's own way enters one.
     Eigen::Vector3d v_target = Eigen::Vector3d::Zero();
     if (!prepared_.empty()) v_target = prepared_[velocity_.index_of_rank(0)].velocity;
     if (vp.evaded) v_target = vp.v_des;

@@ -21,7 +21,8 @@ enum class PlanStatus : std::uint8_t {
   kDroppedObstacles,  ///< ... after dropping the farthest obstacles
   kEscaping,          ///< inside an inflated box: pushing out
   kNoSafeVelocity,    ///< no feasible reachable velocity: braking toward the nearest
-                      ///< threat's velocity (zero relative velocity) at full a_max
+                      ///< threat's velocity (zero relative velocity) at full a_max, or
+                      ///< (evasive_when_no_safe, `evaded`) toward the evasive check's target
   kStale,             ///< obstacles or state too old: braking to hover
   kGoalReached,       ///< within goal_tolerance: hover
   kInvalidInput,      ///< non-finite vehicle state: hold the last valid position
