@@ -25,7 +25,8 @@ VelocityPlanner::VelocityPlanner(const PlannerParams& params) : params_(params) 
   cands_.reserve(16 * kReserve);
   order_cands_.reserve(16 * kReserve);
   path_.reserve(kReserve);
-  if (params_.evasive_check || params_.evasive_when_avoiding) evade_.reserve(16 * kReserve + 64);
+  if (params_.evasive_check || params_.evasive_when_avoiding || params_.evasive_when_no_safe)
+    evade_.reserve(16 * kReserve + 64);
 }
 
 double VelocityPlanner::estimate_t_v(const Eigen::Vector3d& v_n, const Eigen::Vector3d& a_n,

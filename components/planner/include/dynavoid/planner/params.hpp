@@ -165,7 +165,8 @@ struct PlannerParams {
   /// velocity (a track perception has seen but not yet measured: its filter's velocity
   /// s.d. is that of a new track), outside the static map; its velocity stays zero. A
   /// thing seen for the first time is not known to stand still (extension). false: such
-  /// an obstacle is static with no margin (planner README, "Unknown obstacles").
+  /// an obstacle is static with no margin (planner README, "A velocity disc for
+  /// unknown obstacles").
   bool unknown_velocity_margin = false;
   SolverParams solver;
   FrontEndParams frontend;

@@ -159,7 +159,7 @@ class VelocityPlanner {
   double transition_contact(const MotionPrimitive& tr, int active) const;
   void add_candidate(const Eigen::Vector3d& v, int source);
   double candidate_cost(const Eigen::Vector3d& v) const;
-  // evasive_check: the worst clearance (m, negative inside) over evasive_horizon_s of the
+  // evade(): the worst clearance (m, negative inside) over evasive_horizon_s of the
   // way to v (transition, then v) to the inflated boxes of every rank, moved on at their
   // velocities and grown by their velocity margins.
   // A box the vehicle is inside now counts by how much deeper the way goes (no deeper
@@ -167,7 +167,8 @@ class VelocityPlanner {
   // It stops once the clearance is at most stop_at (then only that bound is exact).
   double way_clearance(const Eigen::Vector3d& v, double need,
                        double stop_at = -std::numeric_limits<double>::infinity()) const;
-  // Replaces res.v_des when its way's clearance is under `need` (evasive_check).
+  // Replaces res.v_des when its way's clearance is under `need` (evasive_check,
+  // evasive_when_avoiding, evasive_when_no_safe).
   void evade(VelocityPlanResult& res, double need);
   Selection select(const Eigen::Vector3d& v_prime, const Eigen::Vector3d* v_prev, int min_active);
 
@@ -190,7 +191,7 @@ class VelocityPlanner {
   std::vector<int> order_cands_;  // candidate indices in selection order
   int transition_rejected_ = 0;   // of the last select()
   mutable std::vector<Eigen::Vector3d> path_;  // transition samples (transition_contact)
-  std::vector<std::pair<double, Eigen::Vector3d>> evade_;  // evasive_check: (cost, v) in cost order
+  std::vector<std::pair<double, Eigen::Vector3d>> evade_;  // evade(): (cost, v) in cost order
 };
 
 }  // namespace dynavoid::planner
