@@ -75,8 +75,8 @@ inline Cloud cloud_at(double t, std::vector<PointRGB> pts) {
 /// The paper's method as written, without this project's additions (each is a
 /// switch, tested on its own in test_estimator.cpp): observed position = cluster
 /// mean, track point = centre of the n_c closest points, no count guard, no second
-/// gate, coasting for t_kf, no manoeuvre reset, no release of a dynamic track, the
-/// paper's FOV overlap; the static map only with `map`.
+/// gate, coasting for t_kf, no manoeuvre reset, no release of a dynamic track, one
+/// Q and R, the paper's FOV overlap; the static map only with `map`.
 inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   dynavoid::perception::PerceptionParams p;
   p.static_map.enabled = map;
@@ -94,6 +94,8 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.track_point_depth_fraction = 0;
   p.kf.accel_input = false;
   p.kf.coast_brake = false;
+  p.kf.still_q_diag.clear();  // one Q and R whatever the camera does
+  p.kf.still_r_diag.clear();
   p.max_observed_speed = 0.0;
   p.size_hold_time = 0;
   p.edge_velocity = false;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdint>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -642,11 +643,14 @@ struct TurnResult {
 // camera_speed: the camera flies along -x (away from the face) at this speed.
 // bob: its height bobs by +-bob at 2 Hz (a gait's vertical jitter); horizontal:
 // kf.accel_horizontal; yaw_rate: the camera turns at this rate (rad/s) through
-// heading 0 at the turn's middle.
+// heading 0 at the turn's middle. still_q / still_r: kf.still_q_diag / _r_diag.
 TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0, double bob = 0.0,
-                    bool horizontal = true, double yaw_rate = 0.0) {
+                    bool horizontal = true, double yaw_rate = 0.0, std::vector<double> still_q = {},
+                    std::vector<double> still_r = {}) {
   PerceptionParams p = paper();
   p.kf.accel_input = accel;
+  p.kf.still_q_diag = std::move(still_q);
+  p.kf.still_r_diag = std::move(still_r);
   p.kf.accel_horizontal = horizontal;
   p.kf.maneuver_nis = 0;
   Perception per(p);
@@ -739,6 +743,27 @@ TEST(PerceptionEstimator, AccelerationInputIsOffWhileTheCameraTurns) {
   // GIVEN it yawing at 0.2 rad/s, below the gate: THEN the turn's deceleration is fed
   const TurnResult slow = run_turn(true, 0.0, 0.0, 0.0, true, 0.2);
   EXPECT_NEAR(slow.accel_y_mid, -3.0, 1.0);
+}
+
+TEST(PerceptionEstimator, StillCameraNoiseFollowsATurnOnlyWhileTheCameraIsStill) {
+  // GIVEN the turn at 3 m/s^2 with the paper's filter (no acceleration input), and
+  // a Q and R for a still camera 16 and 8 times the horizontal velocity terms
+  // (sigma_a ~3.8 m/s^2, the people's own turns; an observation s.d. of 0.57 m/s)
+  const std::vector<double> q{1e-3, 1e-3, 1e-3, 0.032, 0.032, 1e-4};
+  const std::vector<double> r{5e-3, 5e-3, 5e-3, 0.32, 0.32, 0.2};
+  const TurnResult base = run_turn(false);
+  const TurnResult still = run_turn(false, 0.0, 0.0, 0.0, true, 0.0, q, r);
+  // THEN from a hovering camera the filter lags the turn less (0.51 against 0.67 m/s)
+  EXPECT_LT(still.mean_err, 0.8 * base.mean_err);
+  std::printf("turn, paper's filter: mean error %.2f m/s, still camera's noise %.2f\n", base.mean_err,
+              still.mean_err);
+  // AND from a camera receding at 1 m/s (above count_guard_max_camera_speed) or
+  // yawing at 0.35 rad/s (above its _rate) they are not used: the same filter
+  for (const auto& [speed, rate] : {std::pair{1.0, 0.0}, std::pair{0.0, 0.35}}) {
+    const TurnResult moving = run_turn(false, speed, 0.0, 0.0, true, rate);
+    const TurnResult moving_still = run_turn(false, speed, 0.0, 0.0, true, rate, q, r);
+    EXPECT_DOUBLE_EQ(moving_still.mean_err, moving.mean_err);
+  }
 }
 
 namespace {
@@ -938,9 +963,14 @@ struct EmergeResult {
 // 2.5 m ahead (y 0.3 to 1.3: its shadow at 4 m starts at y = 0.48). Its visible part
 // grows from t = 0.12 s to 1.12 s, by more than the count guard's share over every
 // d_t; its -y edge is free, its +y edge lies against the nearer face.
-EmergeResult run_emerge(bool occlusion) {
+// still_noise: the still camera's Q and R (kf.still_q_diag / _r_diag, the default).
+EmergeResult run_emerge(bool occlusion, bool still_noise = false) {
   PerceptionParams p;
   p.occlusion_velocity = occlusion;
+  if (!still_noise) {  // one Q and R: the occlusion pairs' own effect
+    p.kf.still_q_diag.clear();
+    p.kf.still_r_diag.clear();
+  }
   Perception per(p);
   const Pose cam = camera_pose({0, 0, 1});
   EmergeResult r;
@@ -978,6 +1008,13 @@ TEST(PerceptionEstimator, OcclusionVelocityFollowsAMoverComingOutFromBehindAnOcc
   EXPECT_NEAR(occ.vy, -1.0, 0.2);
   std::printf("emerging: dynamic at %.3f s, vy %.2f m/s, %llu occlusion observations\n", occ.t_dynamic,
               occ.vy, static_cast<unsigned long long>(occ.occlusion_observations));
+  // AND with the still camera's noise (the default) as soon, converging more slowly
+  // (its R is 8 times, the occlusion pairs' 9 times that), still faster than the
+  // visible part's centre
+  const EmergeResult still = run_emerge(true, true);
+  EXPECT_LT(still.t_dynamic, 0.75);
+  EXPECT_LT(still.vy, -0.6);
+  std::printf("emerging, still camera's noise: dynamic at %.3f s, vy %.2f m/s\n", still.t_dynamic, still.vy);
 }
 
 namespace {

@@ -119,6 +119,8 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.q_diag, d.kf.q_diag);
   EXPECT_EQ(p.kf.r_diag, d.kf.r_diag);
   EXPECT_EQ(p.kf.p0_diag, d.kf.p0_diag);
+  EXPECT_EQ(p.kf.still_q_diag, d.kf.still_q_diag);
+  EXPECT_EQ(p.kf.still_r_diag, d.kf.still_r_diag);
   EXPECT_EQ(p.feature.max_points, d.feature.max_points);
   EXPECT_EQ(p.feature.max_variance, d.feature.max_variance);
   EXPECT_EQ(p.feature.max_volume, d.feature.max_volume);
@@ -163,6 +165,8 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"kf.q_diag", [](PerceptionParams& p) { p.kf.q_diag[3] = -1; }},
       {"kf.r_diag", [](PerceptionParams& p) { p.kf.r_diag[0] = 0; }},
       {"kf.p0_diag", [](PerceptionParams& p) { p.kf.p0_diag = {}; }},
+      {"kf.still_q_diag", [](PerceptionParams& p) { p.kf.still_q_diag = {1, 1, 1}; }},
+      {"kf.still_r_diag", [](PerceptionParams& p) { p.kf.still_r_diag = {1, 1, 1, 1, 1, 0}; }},
       {"kf.border_velocity_noise", [](PerceptionParams& p) { p.kf.border_velocity_noise = 0.5; }},
       {"feature.max_points", [](PerceptionParams& p) { p.feature.max_points = 0; }},
       {"feature.max_variance", [](PerceptionParams& p) { p.feature.max_variance = 0; }},

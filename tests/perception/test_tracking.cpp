@@ -447,6 +447,10 @@ TEST(PerceptionEdgeVelocity, APairClippedByTheBorderIsNoManoeuvreAndNoAccelerati
     PerceptionParams p;
     p.max_count_change = 0;  // the visible part shrinks: keep the count guard out of it
     p.kf.border_guard = guard;
+    // The filter of a moving camera, as beside the passing vehicle this stands for
+    // (the still camera's Q and R, kf.still_*, follow the clipped part more).
+    p.kf.still_q_diag.clear();
+    p.kf.still_r_diag.clear();
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
     Run r;
@@ -484,6 +488,10 @@ TEST(PerceptionEdgeVelocity, BorderVelocityNoiseKeepsAConvergedVelocityThroughCl
     PerceptionParams p;
     p.max_count_change = 0;
     p.kf.border_velocity_noise = noise;
+    // The filter of a moving camera, as beside the passing vehicle this stands for
+    // (the still camera's Q and R, kf.still_*, follow the clipped part more).
+    p.kf.still_q_diag.clear();
+    p.kf.still_r_diag.clear();
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
     double worst = 0;

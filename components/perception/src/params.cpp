@@ -22,6 +22,11 @@ Validation require_diag6(const char* key, const std::vector<double>& d, bool all
                               " (got " + std::to_string(v) + ")"};
   return std::nullopt;
 }
+
+// Empty (not set) or as require_diag6.
+Validation require_diag6_or_empty(const char* key, const std::vector<double>& d, bool allow_zero) {
+  return d.empty() ? std::nullopt : require_diag6(key, d, allow_zero);
+}
 }  // namespace
 
 const char* to_string(TrackPointBearing b) {
@@ -84,6 +89,8 @@ Validation PerceptionParams::validate() const {
       require_diag6("kf.q_diag", kf.q_diag, true),
       require_diag6("kf.r_diag", kf.r_diag, false),
       require_diag6("kf.p0_diag", kf.p0_diag, false),
+      require_diag6_or_empty("kf.still_q_diag", kf.still_q_diag, true),
+      require_diag6_or_empty("kf.still_r_diag", kf.still_r_diag, false),
       require_non_negative("kf.maneuver_nis", kf.maneuver_nis),
       require_positive("kf.maneuver_min_window", kf.maneuver_min_window),
       require_positive("early_velocity_min_window", early_velocity_min_window),
@@ -178,6 +185,8 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("q_diag", p.kf.q_diag);
     c.get("r_diag", p.kf.r_diag);
     c.get("p0_diag", p.kf.p0_diag);
+    c.get("still_q_diag", p.kf.still_q_diag);
+    c.get("still_r_diag", p.kf.still_r_diag);
     c.get("maneuver_nis", p.kf.maneuver_nis);
     c.get("maneuver_min_window", p.kf.maneuver_min_window);
     c.get("border_guard", p.kf.border_guard);

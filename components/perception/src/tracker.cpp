@@ -23,6 +23,8 @@ Tracker::Tracker(const PerceptionParams& p) : p_(p), registration_(p.shape) {
     q_(i, i) = p.kf.q_diag.size() == 6 ? p.kf.q_diag[i] : 0.0;
     r_(i, i) = p.kf.r_diag.size() == 6 ? p.kf.r_diag[i] : 1.0;
     p0_(i, i) = p.kf.p0_diag.size() == 6 ? p.kf.p0_diag[i] : 1.0;
+    still_q_(i, i) = p.kf.still_q_diag.size() == 6 ? p.kf.still_q_diag[i] : q_(i, i);
+    still_r_(i, i) = p.kf.still_r_diag.size() == 6 ? p.kf.still_r_diag[i] : r_(i, i);
   }
   tracks_.reserve(static_cast<std::size_t>(p.max_tracks));
 }
@@ -56,7 +58,7 @@ void Tracker::predict(TimeS t) {
   counters_.deleted_unmatched += before - tracks_.size();
   for (auto& tr : tracks_) {
     const double dt = t - tr.t_filter;
-    if (dt > 0) tr.kf.predict(dt, q_, control_input(tr, dt));  // eq. 2, 3
+    if (dt > 0) tr.kf.predict(dt, q(tr), control_input(tr, dt));  // eq. 2, 3
     tr.accel.setZero();  // refitted at each velocity observation, else a = 0
     tr.t_filter = std::max(tr.t_filter, t);
     tr.cluster = -1;
@@ -390,7 +392,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       Vec6 z;
       z << c.position, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
       // An occlusion pair's velocity is noisier (a free edge swings with the limbs).
-      Mat6 r = r_;
+      Mat6 r = this->r(tr);
       if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
       if (tr.border_obs && tr.cls == ObstacleClass::kDynamic)
         r.block<3, 3>(3, 3) *= p_.kf.border_velocity_noise;
@@ -452,7 +454,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       }
     }
     if (!tr.has_velocity_obs && p_.position_update_without_velocity)
-      tr.kf.update_position(c.position, r_);
+      tr.kf.update_position(c.position, r(tr));
     set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.position);
     hold_extent(tr, t, p_.size_hold_time);
     if (to_map) {

@@ -47,6 +47,14 @@ struct KalmanParams {
   std::vector<double> q_diag{1e-3, 1e-3, 1e-3, 2e-3, 2e-3, 1e-4};   ///< m^2, (m/s)^2
   std::vector<double> r_diag{5e-3, 5e-3, 5e-3, 4e-2, 4e-2, 0.2};    ///< m^2, (m/s)^2
   std::vector<double> p0_diag{1e-2, 1e-2, 1e-2, 1.0, 1.0, 1e-2};    ///< initial P
+  /// Q and R while the camera is still (slower than count_guard_max_camera_speed and
+  /// turning slower than count_guard_max_camera_rate) (extension): a hovering camera
+  /// watches people turn round and stop, and its filter follows them with the
+  /// velocity terms 16 and 8 times q_diag's and r_diag's (sigma_a ~5.4 m/s^2 at
+  /// 30 Hz, an observation s.d. of 0.57 m/s; perception README, Accuracy). Empty:
+  /// q_diag and r_diag whatever the camera does (the paper).
+  std::vector<double> still_q_diag{1e-3, 1e-3, 1e-3, 0.032, 0.032, 1e-4};
+  std::vector<double> still_r_diag{5e-3, 5e-3, 5e-3, 0.32, 0.32, 0.2};
   /// Manoeuvre gate on a dynamic track's velocity innovation (normalised innovation
   /// squared, 3 dof): beyond it P is reset to p0 (position block: + p0); 0 = off.
   double maneuver_nis = 16.0;

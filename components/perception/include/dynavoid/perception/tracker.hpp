@@ -205,6 +205,16 @@ class Tracker {
 
   const PerceptionParams& p_;
   Mat6 q_ = Mat6::Zero(), r_ = Mat6::Zero(), p0_ = Mat6::Zero();
+  Mat6 still_q_ = Mat6::Zero(), still_r_ = Mat6::Zero();  // kf.still_q_diag / _r_diag (q_, r_ without)
+  // The camera still: slower than the count guard's limits.
+  bool camera_still() const {
+    return camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate);
+  }
+  // kf.still_q_diag / _r_diag for a dynamic track while the camera is still; a new
+  // or static track keeps Q and R (a new mover's first velocity is taken as before).
+  bool still_noise(const Track& tr) const { return camera_still() && tr.cls == ObstacleClass::kDynamic; }
+  const Mat6& q(const Track& tr) const { return still_noise(tr) ? still_q_ : q_; }
+  const Mat6& r(const Track& tr) const { return still_noise(tr) ? still_r_ : r_; }
   std::vector<Track> tracks_;
   std::vector<Pair> pairs_;
   std::vector<int> cluster_track_;          // cluster -> track index or -1
