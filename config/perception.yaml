@@ -92,12 +92,12 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
                           # q_v = (sigma_a dt)^2 with sigma_a ~1.3 m/s^2 at 30 Hz (turnarounds 2-3 m/s^2)
   r_diag: [0.005, 0.005, 0.005, 0.04, 0.04, 0.2]     # observation noise, m^2, (m/s)^2 (vz: gait)
   p0_diag: [0.01, 0.01, 0.01, 1.0, 1.0, 0.01]      # initial covariance of a new track
-  still_q_diag: [0.001, 0.001, 0.001, 0.032, 0.032, 0.0001]  # Q while the camera is still (count_guard_max_camera_speed
-                          # / _rate): velocity terms 16 x q_diag's (sigma_a ~5.4 m/s^2), to follow people turning round (extension);
-                          # hover replay vel_err 0.216 -> 0.198 m/s, crossing-20 pipeline flights +0.013 +- 0.047 collisions a world
-                          # (seeds 2001-2240, even); []: q_diag whatever the camera does (the paper)
-  still_r_diag: [0.005, 0.005, 0.005, 0.32, 0.32, 0.2]  # R while the camera is still: velocity terms 8 x r_diag's (s.d.
-                          # 0.57 m/s); []: r_diag
+  still_q_diag: [0.001, 0.001, 0.001, 0.032, 0.032, 0.0001]  # Q of a dynamic track while the camera is still
+                          # (count_guard_max_camera_speed / _rate): velocity terms 16 x q_diag's (sigma_a ~5.4 m/s^2), to follow
+                          # people turning round (extension); hover replay vel_err 0.216 -> 0.198 m/s, crossing-20 pipeline flights
+                          # +0.017 +- 0.047 collisions a world (seeds 2001-2240, even); []: q_diag whatever the camera does (the paper)
+  still_r_diag: [0.005, 0.005, 0.005, 0.32, 0.32, 0.2]  # R of a dynamic track while the camera is still: velocity
+                          # terms 8 x r_diag's (s.d. 0.57 m/s); []: r_diag
   maneuver_nis: 16.0      # velocity innovation gate (NIS, 3 dof) beyond which P is reset to p0; 0: off
   maneuver_min_window: 0.066  # s, after a manoeuvre: velocity from samples since it, this old at least
   border_guard: true      # a pair whose cluster is clipped by the image border at either end (entering or leaving

@@ -748,7 +748,8 @@ TEST(PerceptionEstimator, AccelerationInputIsOffWhileTheCameraTurns) {
 TEST(PerceptionEstimator, StillCameraNoiseFollowsATurnOnlyWhileTheCameraIsStill) {
   // GIVEN the turn at 3 m/s^2 with the paper's filter (no acceleration input), and
   // a Q and R for a still camera 16 and 8 times the horizontal velocity terms
-  // (sigma_a ~3.8 m/s^2, the people's own turns; an observation s.d. of 0.57 m/s)
+  // (sigma_a ~5.4 m/s^2 at 30 Hz, above the people's own turns; an observation s.d. of
+  // 0.57 m/s)
   const std::vector<double> q{1e-3, 1e-3, 1e-3, 0.032, 0.032, 1e-4};
   const std::vector<double> r{5e-3, 5e-3, 5e-3, 0.32, 0.32, 0.2};
   const TurnResult base = run_turn(false);
