@@ -1013,6 +1013,7 @@ TEST(PerceptionEstimator, OcclusionVelocityFollowsAMoverComingOutFromBehindAnOcc
   // (its R is 8 times, the occlusion pairs' 9 times that), still faster than the
   // visible part's centre
   const EmergeResult still = run_emerge(true, true);
+  EXPECT_GT(still.t_dynamic, 0.12);
   EXPECT_LT(still.t_dynamic, 0.75);
   EXPECT_LT(still.vy, -0.6);
   std::printf("emerging, still camera's noise: dynamic at %.3f s, vy %.2f m/s\n", still.t_dynamic, still.vy);

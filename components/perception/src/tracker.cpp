@@ -262,7 +262,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       // is a merge, split or occlusion, not a displacement: no velocity observation.
       const auto count_ok = [&](const TrackSample& s) {
         if (p_.max_count_change <= 0) return true;
-        if (!camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate))
+        if (!camera_still())
           return true;
         const double a = s.point_count, b = c.point_count;
         return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
@@ -306,7 +306,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         // Only while the count guard is off (a moving or turning camera): when it is
         // on, a pair that an occluder changed is rejected or taken by its free edge.
         tr.occluded_obs = (s.edge_occluded[0] || s.edge_occluded[1] || c.edge_occluded[0] || c.edge_occluded[1]) &&
-                          !camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate);
+                          !camera_still();
         const Eigen::Vector3d now = p_.use_track_point ? c.track_point : c.overlap_mean;
         const Eigen::Vector3d then = p_.use_track_point ? s.track_point : s.mean;
         // shape.velocity: the surface seen at both ends laid on itself, from the track
@@ -575,7 +575,7 @@ void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation
   if (p_.reid_duplicate_color_distance <= 0 || !p_.use_feature_vector) return;
   // Only while the camera is slow, as the count guard: from a moving camera new
   // tracks start beside coasting ones all the time (the view clips and uncovers).
-  if (!camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate)) return;
+  if (!camera_still()) return;
   const double gate2 = p_.reid_gate * p_.reid_gate;
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     Track& d = tracks_[static_cast<std::size_t>(i)];

@@ -206,7 +206,8 @@ class Tracker {
   const PerceptionParams& p_;
   Mat6 q_ = Mat6::Zero(), r_ = Mat6::Zero(), p0_ = Mat6::Zero();
   Mat6 still_q_ = Mat6::Zero(), still_r_ = Mat6::Zero();  // kf.still_q_diag / _r_diag (q_, r_ without)
-  // The camera still: slower than the count guard's limits.
+  // The camera still: slower than the count guard's limits (the count guard, the
+  // duplicate take-over, the occlusion guard's gate, kf.still_*).
   bool camera_still() const {
     return camera_within(p_.count_guard_max_camera_speed, p_.count_guard_max_camera_rate);
   }
