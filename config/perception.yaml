@@ -35,6 +35,8 @@ reid_max_feature_distance: 0.2  # re-identification: an unmatched cluster this c
                           # than reid_time ago) within reid_gate continues it; 0: off
 reid_gate: 2.0            # m, around the lost track's prediction or last observation
 reid_time: 1.0            # s, how long a deleted dynamic track can be re-identified
+reid_reversal: true       # a re-identified track whose way since its loss (mean over the gap) opposes its
+                          # velocity turned round unseen: that mean instead, at most as fast (camera still)
 reid_duplicate_color_distance: 0.1  # an unmatched dynamic track takes the cluster of an unconfirmed track
                           # born since its last match, within reid_gate, this close in colour mean (a mover
                           # split by an occluder comes back beside its own track), while the camera is slow

@@ -5,7 +5,7 @@
                              [--moving-seeds 7,101-105/106-111] [--build DIR]
   scripts/compare.py flights [--set C.K=V ...] [--base-set C.K=V ...] [--jobs N]
                              [--seeds 141-260] [--oracle] [--scenario FILE] [--build DIR]
-                             [--escape]
+                             [--escape] [--truth velocity|box|class|state]
 
 replay: bench_perception_scene (sim, camera, egomotion, perception and the CLEAR MOT
 in one process, deterministic) on perception-hover and its held-out copies B and C
@@ -27,6 +27,12 @@ escape check's split of the collisions (tests/planner/escape.hpp): the crosser n
 the view; no escape within the planner's limits even from the state at first sight;
 an escape until after the sight but not a frame past the planner's first report of it
 (the oracle reports at sight); an escape still open then.
+
+--truth velocity|box|class|state (flights) makes the variant the same code with
+planner_sim_loop's diagnostic --truth-X: each reported obstacle given the true velocity
+of the nearest mover (box: and its position and box; class: and its class; state: all
+three), which splits the pipeline's collisions over the oracle's into velocity, position
+and box, class and detection (components/planner/README.md).
 
 --set applies to the variant only, --base-set to both (COMPONENT.key=value, as
 dynavoid-run --set). Without --set only the baseline is run and printed.
@@ -332,6 +338,10 @@ def main():
                     help="replay: crossing-20 seed groups of the moving camera, '/'-separated")
     ap.add_argument("--escape", action="store_true",
                     help="flights: --trace, and the collisions split by the escape check")
+    ap.add_argument("--truth", choices=["velocity", "box", "class", "state"],
+                    help="flights: the variant is the baseline with planner_sim_loop's "
+                         "diagnostic --truth-X (reported obstacles given their true velocity, "
+                         "+ position and box, + class, or all three)")
     ap.add_argument("--keep", metavar="DIR", help="write every run's output line to DIR")
     ap.add_argument("--baseline", metavar="FILE",
                     help="flights: the baseline's lines from a kept base.txt / variant.txt (same "
@@ -344,9 +354,13 @@ def main():
         for g in args.moving_seeds.split("/"):
             parse_seeds(g)
         base = sets_args(args.base_sets)
-        variants = [base] + ([base + sets_args(args.sets)] if args.sets else [])
-        if args.baseline and (args.what != "flights" or not args.sets):
-            raise ValueError("--baseline needs flights and a --set")
+        if args.truth and (args.what != "flights" or args.oracle):
+            raise ValueError("--truth needs flights with the pipeline (not --oracle)")
+        truth = [f"--truth-{args.truth}"] if args.truth else []
+        variant = sets_args(args.sets) + truth
+        variants = [base] + ([base + variant] if variant else [])
+        if args.baseline and (args.what != "flights" or not variant):
+            raise ValueError("--baseline needs flights and a --set or --truth")
         args.kept = read_baseline(args.baseline, parse_seeds(args.seeds)) if args.baseline else None
     except (ValueError, OSError) as e:
         print(f"compare.py: {e}", file=sys.stderr)

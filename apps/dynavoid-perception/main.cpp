@@ -32,6 +32,7 @@ constexpr NamedCount kTrackerCounts[] = {
     {"tracks_to_static_map", &perception::TrackerCounters::dropped_static},
     {"tracks_overflow", &perception::TrackerCounters::overflow},
     {"tracks_reidentified", &perception::TrackerCounters::reidentified},
+    {"tracks_reid_reversals", &perception::TrackerCounters::reid_reversals},
     {"duplicates_taken_over", &perception::TrackerCounters::duplicates_taken_over},
     {"count_change_rejected", &perception::TrackerCounters::count_change_rejected},
     {"maneuvers", &perception::TrackerCounters::maneuvers},

@@ -450,16 +450,20 @@ struct ReidResult {
 };
 
 // A face moving at 1 m/s along +y, seen for 1 s, unseen for 0.9 s (longer than t_kf:
-// its track is deleted), seen again where it has moved to.
-ReidResult run_reid(double max_feature_distance, bool other_colour) {
+// its track is deleted), seen again where it has moved to. With turn_at, it turns
+// round at that time (unseen) and comes back along -y.
+ReidResult run_reid(double max_feature_distance, bool other_colour, double turn_at = 1e9,
+                    bool reversal = true) {
   PerceptionParams p = paper();
   p.reid_max_feature_distance = max_feature_distance;
+  p.reid_reversal = reversal;
   p.dynamic_confirm = 6;
   Perception per(p);
   const Pose cam = camera_pose({0, 0, 1});
   ReidResult r;
   for (int k = 0; k <= 62; ++k) {
-    const double t = k * kFrame, y = -1.0 + t;
+    const double t = k * kFrame;
+    const double y = t < turn_at ? -1.0 + t : -1.0 + turn_at - (t - turn_at);
     if (k >= 30 && k < 57) {
       per.process(cloud_at(t, {}), cam, intrinsics());
       continue;
@@ -497,6 +501,26 @@ TEST(PerceptionEstimator, ReidentificationContinuesALostDynamicTrack) {
   EXPECT_FALSE(other.dynamic_at_return);
   EXPECT_NE(other.id_after, other.id_before);
   EXPECT_EQ(other.reidentified, 0u);
+}
+
+TEST(PerceptionEstimator, ReidentificationAfterATurnUnseenTakesTheWaySinceTheLoss) {
+  // GIVEN the dynamic face of the test above, turning round at t = 1.15 s while unseen
+  // (its last observation at t = 0.97 s, y = -0.03; back at t = 1.9 s, y = -0.6: the
+  // mean over the gap is -0.61 m/s against the +1 m/s it went)
+  // WHEN re-identified with reid_reversal off THEN it continues at its old velocity,
+  // the wrong way
+  const ReidResult old_way = run_reid(0.1, false, 1.15, false);
+  EXPECT_EQ(old_way.id_after, old_way.id_before);
+  EXPECT_GT(old_way.vy_at_return, 0.7);
+  // WHEN on THEN it continues along -y, with the gap's mean (no velocity observed
+  // yet a frame after the return)
+  const ReidResult turned = run_reid(0.1, false, 1.15, true);
+  EXPECT_EQ(turned.id_after, turned.id_before);
+  EXPECT_TRUE(turned.dynamic_at_return);
+  EXPECT_LT(turned.vy_at_return, -0.4);
+  EXPECT_GT(turned.vy_at_return, -1.0);
+  // AND a face that went on straight keeps its velocity (test above: +1 within 0.3)
+  EXPECT_NEAR(run_reid(0.1, false, 1e9, true).vy_at_return, 1.0, 0.3);
 }
 
 TEST(PerceptionEstimator, SeenThroughCoastingTrackIsDeletedAnOccludedOneCoasts) {

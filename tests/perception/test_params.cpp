@@ -67,6 +67,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.reid_max_feature_distance, d.reid_max_feature_distance);
   EXPECT_EQ(p.reid_gate, d.reid_gate);
   EXPECT_EQ(p.reid_time, d.reid_time);
+  EXPECT_EQ(p.reid_reversal, d.reid_reversal);
   EXPECT_EQ(p.position_update_without_velocity, d.position_update_without_velocity);
   EXPECT_EQ(p.track_point_depth_fraction, d.track_point_depth_fraction);
   EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);

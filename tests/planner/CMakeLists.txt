@@ -78,5 +78,11 @@ if(Python3_Interpreter_FOUND)
     add_test(NAME Compare.flights_baseline_file
              COMMAND sh -c "rm -rf ${_dir} && a=$(${_cmp} --keep ${_dir} 2>/dev/null) && b=$(${_cmp} --baseline ${_dir}/base.txt 2>/dev/null) && echo \"$b\" && [ -s ${_dir}/base.txt ] && [ \"$a\" = \"$b\" ] && sed 's/ collisions=0 / collisions=4 /' ${_dir}/base.txt > ${_dir}/edited.txt && c=$(${_cmp} --baseline ${_dir}/edited.txt 2>/dev/null) && echo \"$c\" && echo \"$c\" | grep -q '^| collisions a world | 4.000 | 0.000 | -4.000 ± 0.000 |'")
     set_tests_properties(Compare.flights_baseline_file PROPERTIES TIMEOUT 120)
+    # --truth: the variant is the same code with planner_sim_loop's --truth-state (15 s of
+    # one crossing-20 world through the pipeline: the true states change the flight, so
+    # the two are not flown alike); with --oracle it is bad usage.
+    add_test(NAME Compare.flights_truth
+             COMMAND sh -c "out=$(${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/compare.py flights --build $<TARGET_FILE_DIR:planner_sim_loop>/.. --seeds 7-7 --jobs 1 --base-set scenario.duration_s=15 --truth state 2>&1); rc=$?; echo \"$out\"; bad=$(${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/compare.py flights --oracle --truth state 2>&1); brc=$?; echo \"$bad\"; [ $rc -eq 0 ] && echo \"$out\" | grep -q '^1 worlds of crossing-20.yaml, seeds 7-7, full pipeline; 0 flown alike' && echo \"$out\" | grep -Eq '^\\| v_mean \\(m/s\\) \\| [0-9.]+ \\| [0-9.]+ \\| ' && [ $brc -eq 2 ] && echo \"$bad\" | grep -q 'needs flights with the pipeline'")
+    set_tests_properties(Compare.flights_truth PROPERTIES TIMEOUT 180)
   endif()
 endif()

@@ -142,6 +142,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("reid_gate", p.reid_gate);
   r.get("position_update_without_velocity", p.position_update_without_velocity);
   r.get("reid_time", p.reid_time);
+  r.get("reid_reversal", p.reid_reversal);
   r.get("reid_duplicate_color_distance", p.reid_duplicate_color_distance);
   r.get("use_feature_vector", p.use_feature_vector);
   r.get("use_track_point", p.use_track_point);

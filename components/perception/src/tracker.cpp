@@ -552,6 +552,20 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   Track& tr = tracks_[static_cast<std::size_t>(best - 1)];
   Vec6 x0;
   x0 << c.position, tr.kf.velocity();
+  // reid_reversal: back against its way, it turned round unseen. Its way since the
+  // loss (the mean over the gap, horizontal) instead, no faster than it went.
+  const double gap = t - tr.last_matched;
+  if (p_.reid_reversal && camera_still() && gap >= 0.5 * p_.d_t) {
+    Eigen::Vector3d mean_v = (c.position - tr.last_observed) / gap;
+    mean_v.z() = 0;
+    const Eigen::Vector3d v = tr.kf.velocity();
+    if (mean_v.dot(v) < 0) {
+      const double n = mean_v.norm(), lim = v.norm();
+      if (n > lim) mean_v *= lim / n;
+      x0.tail<3>() = mean_v;
+      ++counters_.reid_reversals;
+    }
+  }
   tr.kf.init(x0, p0_);
   tr.t_filter = t;
   tr.last_matched = t;

@@ -214,6 +214,13 @@ struct PerceptionParams {
   /// false: the filter keeps its prediction (eq. 6, second branch).
   bool position_update_without_velocity = true;
   double reid_time = 1.0;  ///< s
+  /// A re-identified track whose way since its loss (the mean velocity over the gap,
+  /// from its last observed position to the cluster's, horizontal) opposes its filter
+  /// velocity turned round unseen (behind an occluder): it continues with that mean,
+  /// at most as fast as it went, not with the old velocity (extension). Only while
+  /// the camera is still (count_guard_max_camera_speed / _rate) and after a gap of at
+  /// least d_t / 2. false: the filter velocity of before the gap.
+  bool reid_reversal = true;
   /// A dynamic track left unmatched takes the cluster of an unconfirmed track born
   /// since its last match, within reid_gate of it and whose colour mean (M_C of eq. 1,
   /// 0-1) is closer than this to its own: a mover coming out from behind an occluder,

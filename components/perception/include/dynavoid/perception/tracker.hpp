@@ -93,6 +93,7 @@ struct TrackerCounters {
   std::uint64_t maneuvers = 0;          ///< velocity covariance resets (kf.maneuver_nis)
   std::uint64_t deleted_seen_through = 0;  ///< coasting tracks deleted by coast_clear_misses
   std::uint64_t reidentified = 0;       ///< clusters that continued a lost dynamic track
+  std::uint64_t reid_reversals = 0;     ///< ... of which came back turned round (reid_reversal)
   std::uint64_t duplicates_taken_over = 0;  ///< new tracks replaced by the dynamic track they split from (reid_duplicate_color_distance)
   std::uint64_t edge_observations = 0;  ///< velocity observations across the view from a free edge
   std::uint64_t shape_observations = 0;  ///< velocity observations from the shape registration (shape.velocity)
