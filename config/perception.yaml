@@ -108,6 +108,9 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   border_velocity_noise: 1.0  # such a pair's velocity noise on a dynamic track, times kf.r_diag's; 1: as any pair. 9
                           # gave crossing-20 pipeline flights vel_err 0.428 -> 0.393 m/s but collisions 1.217 -> 1.483 a
                           # world (seeds 501-620, +0.27 +- 0.15; +0.15 +- 0.10 with 141-260): off (perception README, Accuracy)
+  border_depth_velocity_noise: 0.0  # such a pair's velocity noise along the optical axis (horizontal), + this many times
+                          # its own (every track): moving replay vel_err 0.299 -> 0.287, flights at 30 even in collisions
+                          # (+0.029 +- 0.055) but v_mean -0.09 m/s, l_traj +0.9 m: off (perception README, Accuracy)
   occlusion_guard: true   # while the count guard is off (camera moving or turning), a pair with an edge beside a nearer
                           # surface at either end resets no manoeuvre and feeds no acceleration fit: moving-camera replay
                           # vel_err 0.355 -> 0.275 / 0.308 -> 0.249 m/s, hover unchanged; crossing-20 pipeline flights

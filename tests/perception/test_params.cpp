@@ -83,6 +83,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.maneuver_min_window, d.kf.maneuver_min_window);
   EXPECT_EQ(p.kf.border_guard, d.kf.border_guard);
   EXPECT_EQ(p.kf.border_velocity_noise, d.kf.border_velocity_noise);
+  EXPECT_EQ(p.kf.border_depth_velocity_noise, d.kf.border_depth_velocity_noise);
   EXPECT_EQ(p.kf.occlusion_guard, d.kf.occlusion_guard);
   EXPECT_EQ(p.kf.accel_input, d.kf.accel_input);
   EXPECT_EQ(p.kf.accel_window, d.kf.accel_window);
@@ -169,6 +170,7 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"kf.still_q_diag", [](PerceptionParams& p) { p.kf.still_q_diag = {1, 1, 1}; }},
       {"kf.still_r_diag", [](PerceptionParams& p) { p.kf.still_r_diag = {1, 1, 1, 1, 1, 0}; }},
       {"kf.border_velocity_noise", [](PerceptionParams& p) { p.kf.border_velocity_noise = 0.5; }},
+      {"kf.border_depth_velocity_noise", [](PerceptionParams& p) { p.kf.border_depth_velocity_noise = -1; }},
       {"feature.max_points", [](PerceptionParams& p) { p.feature.max_points = 0; }},
       {"feature.max_variance", [](PerceptionParams& p) { p.feature.max_variance = 0; }},
       {"feature.max_volume", [](PerceptionParams& p) { p.feature.max_volume = -2; }},

@@ -422,6 +422,52 @@ TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeE
   EXPECT_NEAR(v_edge.x(), 0.0, 0.1);
 }
 
+TEST(PerceptionEdgeVelocity, BorderDepthNoiseKeepsTheDepthOfAnEnteringBodyOutOfItsVelocity) {
+  // GIVEN the face entering from the left border of the test above, rounded (its
+  // depth grows by 2 (dy^2 + dz^2) away from its centre: 0.5 m at its sides), so
+  // that the visible part's depth falls as more of it comes into view while the body
+  // moves only across the view (v_x = 0), from a camera whose count guard is off
+  auto run = [](double depth_noise) {
+    PerceptionParams p;
+    p.max_count_change = 0;
+    p.kf.border_depth_velocity_noise = depth_noise;
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    double sum_vx = 0;
+    int n = 0;
+    Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
+    for (int k = 0; k < 20; ++k) {
+      const double t = k * kFrame;
+      std::vector<PointRGB> face, pts;
+      add_front_face(face, 4.0, 4.1 - 1.0 * t, 1.0, 0.5, 0.3, 0.05, 200, 200, 40, 2.0);
+      for (const auto& q : face)  // inside the left border at the point's own depth
+        if (q.y < q.x * 212.0 / 230.0) pts.push_back(q);
+      per.process(cloud_at(t, pts), cam, intrinsics());
+      const auto& tracks = per.tracker().tracks();
+      if (tracks.size() != 1 || !tracks[0].has_velocity_obs) continue;
+      EXPECT_TRUE(tracks[0].border_obs);
+      v = tracks[0].kf.velocity();
+      sum_vx += std::abs(v.x());
+      ++n;
+    }
+    EXPECT_EQ(per.tracker().tracks().size(), 1u);
+    EXPECT_GE(n, 15);
+    return std::make_pair(sum_vx / std::max(n, 1), v);
+  };
+  const auto [mean_vx_off, v_off] = run(0.0);
+  const auto [mean_vx_on, v_on] = run(30.0);
+  // THEN without the depth noise the filter takes the falling depth for motion
+  // towards the camera (0.27 m/s on the mean, 0.28 at the end); with it the velocity
+  // along the view stays nearer the truth (0.15, 0.06), and across the view both
+  // follow the free edge
+  EXPECT_GT(mean_vx_off, 0.2);
+  EXPECT_LT(mean_vx_on, 0.6 * mean_vx_off);
+  EXPECT_GT(std::abs(v_off.x()), 0.2);
+  EXPECT_LT(std::abs(v_on.x()), 0.1);
+  EXPECT_NEAR(v_on.y(), -1.0, 0.1);
+  EXPECT_NEAR(v_off.y(), -1.0, 0.1);
+}
+
 // Frame k of a 0.6 m wide face 4 m ahead moving left (+y) at 1 m/s from y = 2.4,
 // leaving the view by its left border (y = 4 * 212 / 230 = 3.69 m) from frame 30, its
 // points 0.3 m back along its way at frame 38: the points the camera sees.

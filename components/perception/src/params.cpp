@@ -62,6 +62,7 @@ Validation PerceptionParams::validate() const {
       require_non_negative("occlusion_velocity_max_camera_speed", occlusion_velocity_max_camera_speed),
       require_non_negative("max_observed_speed", max_observed_speed),
       require_range("kf.border_velocity_noise", kf.border_velocity_noise, 1.0, 1e6),
+      require_range("kf.border_depth_velocity_noise", kf.border_depth_velocity_noise, 0.0, 1e6),
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
       require_non_negative("shape.max_camera_speed", shape.max_camera_speed),
@@ -192,6 +193,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("maneuver_min_window", p.kf.maneuver_min_window);
     c.get("border_guard", p.kf.border_guard);
     c.get("border_velocity_noise", p.kf.border_velocity_noise);
+    c.get("border_depth_velocity_noise", p.kf.border_depth_velocity_noise);
     c.get("occlusion_guard", p.kf.occlusion_guard);
     c.get("accel_input", p.kf.accel_input);
     c.get("accel_window", p.kf.accel_window);

@@ -286,6 +286,7 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
   } else {
     tracker_.set_camera_motion(0.0, 0.0);
   }
+  tracker_.set_camera_axis(camera_pose.rotation().col(2));
   tracker_.predict(t);
   double kf_ms = ms_since(t0);
   tracker_.associate(clusters_);

@@ -396,6 +396,16 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
       if (tr.border_obs && tr.cls == ObstacleClass::kDynamic)
         r.block<3, 3>(3, 3) *= p_.kf.border_velocity_noise;
+      // kf.border_depth_velocity_noise: along the view's depth a border pair is the
+      // visible part's nearest depth changing as the body enters or leaves the view;
+      // across it the free edge holds (edge_velocity).
+      if (tr.border_obs && p_.kf.border_depth_velocity_noise > 0) {
+        Eigen::Vector3d u(camera_axis_.x(), camera_axis_.y(), 0.0);
+        if (u.norm() > 1e-6) {
+          u.normalize();
+          r.block<3, 3>(3, 3) += p_.kf.border_depth_velocity_noise * r(3, 3) * u * u.transpose();
+        }
+      }
       // A pair shorter than kf.maneuver_min_window (a new track's first, with
       // early_velocity_min_window below it) divides the same position noise by less
       // time: its velocity noise grows as the square of the ratio.

@@ -72,6 +72,14 @@ struct KalmanParams {
   /// kf.r_diag's velocity noise: the visible part's track point slows as the body
   /// leaves the view, and the converged velocity is the better one. 1: as any pair.
   double border_velocity_noise = 1.0;
+  /// A velocity observation from such a pair (any track) has its noise along the
+  /// camera's optical axis (horizontal) grown by this many times its own horizontal
+  /// velocity term (extension): along the view's depth the pair is the visible
+  /// part's nearest depth changing as the body enters or leaves the view, not its
+  /// motion, while across the view the free edge gives the motion (edge_velocity). A
+  /// mover entering beside a flying camera had its first velocity far off along the
+  /// view. 0: as any pair.
+  double border_depth_velocity_noise = 0.0;
   /// While the count guard is off (the camera faster or turning faster than its
   /// count_guard_max_camera_speed / _rate), a displacement pair with a silhouette edge
   /// beside a nearer surface at either end (an occluder covers part of the obstacle)

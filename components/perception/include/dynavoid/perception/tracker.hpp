@@ -114,6 +114,8 @@ class Tracker {
     camera_speed_ = speed;
     camera_rate_ = rate;
   }
+  /// The camera's optical axis in E at this frame (kf.border_depth_velocity_noise).
+  void set_camera_axis(const Eigen::Vector3d& axis) { camera_axis_ = axis; }
   /// Algorithm 1 line 8: one-to-one matching. Pairs with ||pos(ob_2k) - pos(ob_1j)||
   /// < d_m (pos(ob_1j) = the track's predicted position) are sorted by cost, the
   /// feature distance d_fte (eq. 1) or, without use_feature_vector, the position
@@ -176,6 +178,7 @@ class Tracker {
 
  private:
   double camera_speed_ = 0, camera_rate_ = 0;  // m/s, rad/s: set_camera_motion()
+  Eigen::Vector3d camera_axis_ = Eigen::Vector3d::UnitX();  // set_camera_axis()
   /// The camera moves no faster than max_speed and turns no faster than max_rate
   /// (each bound off at 0).
   bool camera_within(double max_speed, double max_rate) const {
