@@ -37,6 +37,9 @@ reid_gate: 2.0            # m, around the lost track's prediction or last observ
 reid_time: 1.0            # s, how long a deleted dynamic track can be re-identified
 reid_reversal: true       # a re-identified track whose way since its loss (mean over the gap) opposes its
                           # velocity turned round unseen: that mean instead, at most as fast (camera still)
+reid_reversal_accel: true # ... the velocity of constant acceleration through the gap instead, 2 x mean - v at
+                          # the loss (a turn ending where it began comes back as fast), |a| <= kf.accel_max
+reid_reversal_carry: 0.4  # s, that acceleration is eq. 2's input this long, while no fit of its own is significant
 reid_duplicate_color_distance: 0.1  # an unmatched dynamic track takes the cluster of an unconfirmed track
                           # born since its last match, within reid_gate, this close in colour mean (a mover
                           # split by an occluder comes back beside its own track), while the camera is slow
@@ -111,6 +114,8 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   border_depth_velocity_noise: 0.0  # such a pair's velocity noise along the optical axis (horizontal), + this many times
                           # its own (every track): moving replay vel_err 0.299 -> 0.287, flights at 30 even in collisions
                           # (+0.029 +- 0.055) but v_mean -0.09 m/s, l_traj +0.9 m: off (perception README, Accuracy)
+  hidden_edge_position_noise: 1.0  # a dynamic track's position noise, times r_diag's, for a cluster with an edge at the
+                          # image border or beside a nearer surface (seen in part: its centroid is off the body's); 1: as any
   occlusion_guard: true   # while the count guard is off (camera moving or turning), a pair with an edge beside a nearer
                           # surface at either end resets no manoeuvre and feeds no acceleration fit: moving-camera replay
                           # vel_err 0.355 -> 0.275 / 0.308 -> 0.249 m/s, hover unchanged; crossing-20 pipeline flights

@@ -453,10 +453,11 @@ struct ReidResult {
 // its track is deleted), seen again where it has moved to. With turn_at, it turns
 // round at that time (unseen) and comes back along -y.
 ReidResult run_reid(double max_feature_distance, bool other_colour, double turn_at = 1e9,
-                    bool reversal = true) {
+                    bool reversal = true, bool reversal_accel = true) {
   PerceptionParams p = paper();
   p.reid_max_feature_distance = max_feature_distance;
   p.reid_reversal = reversal;
+  p.reid_reversal_accel = reversal_accel;
   p.dynamic_confirm = 6;
   Perception per(p);
   const Pose cam = camera_pose({0, 0, 1});
@@ -512,13 +513,21 @@ TEST(PerceptionEstimator, ReidentificationAfterATurnUnseenTakesTheWaySinceTheLos
   const ReidResult old_way = run_reid(0.1, false, 1.15, false);
   EXPECT_EQ(old_way.id_after, old_way.id_before);
   EXPECT_GT(old_way.vy_at_return, 0.7);
-  // WHEN on THEN it continues along -y, with the gap's mean (no velocity observed
-  // yet a frame after the return)
+  // WHEN on, in its first form (reid_reversal_accel false), THEN it continues along
+  // -y with the gap's mean (no velocity observed yet a frame after the return)
+  const ReidResult mean = run_reid(0.1, false, 1.15, true, false);
+  EXPECT_EQ(mean.id_after, mean.id_before);
+  EXPECT_TRUE(mean.dynamic_at_return);
+  EXPECT_LT(mean.vy_at_return, -0.4);
+  EXPECT_GT(mean.vy_at_return, -0.8);
+  // WHEN on (the default) THEN with the velocity of constant acceleration through the
+  // gap, 2 x (-0.61) - 1 = -2.2 bounded by the speed it went: -1, the true velocity
+  // (the instant turn of this face is the hardest case for it; the carried
+  // acceleration stops at that speed)
   const ReidResult turned = run_reid(0.1, false, 1.15, true);
   EXPECT_EQ(turned.id_after, turned.id_before);
   EXPECT_TRUE(turned.dynamic_at_return);
-  EXPECT_LT(turned.vy_at_return, -0.4);
-  EXPECT_GT(turned.vy_at_return, -1.0);
+  EXPECT_NEAR(turned.vy_at_return, -1.0, 0.1);
   // AND a face that went on straight keeps its velocity (test above: +1 within 0.3)
   EXPECT_NEAR(run_reid(0.1, false, 1e9, true).vy_at_return, 1.0, 0.3);
 }
@@ -908,6 +917,46 @@ ClusterObservation cluster_at(double y, const FeatureVector& f, std::uint32_t co
   c.point_count = count;
   c.feature = f;
   return c;
+}
+
+TEST(PerceptionEstimator, HiddenEdgePositionNoiseKeepsATrackOnABodySeenInPart) {
+  // GIVEN a mover at 1 m/s along +y (dynamic after 6 frames) going behind a nearer
+  // surface: for frames 16-20 it is seen in part, its leading edge beside that
+  // surface (edge_occluded), the part in view shrinking by a tenth of its points a
+  // frame (the count guard voids its pairs: position observations only), its centroid
+  // 0.03 m a frame further behind the body's centre; then it is hidden
+  auto run = [](double noise) {
+    PerceptionParams p;
+    p.kf.hidden_edge_position_noise = noise;
+    Tracker tracker(p);
+    const FeatureVector f{0.15, 0.02, 0.1, 0.01, 0.05, 0.8, 0.8, 0.2, 0.01, 0.01, 0.01};
+    double err = NAN;
+    for (int k = 0; k <= 24; ++k) {
+      const double t = k * kFrame, y = -1.0 + t;
+      std::vector<ClusterObservation> cs;
+      if (k <= 20) {
+        const int part = std::max(0, k - 15);
+        cs.push_back(cluster_at(y - 0.03 * part, f, static_cast<std::uint32_t>(300 - 30 * part)));
+        if (k >= 16) cs.back().edge_occluded[1] = true;
+      }
+      tracker.step(t, cs);
+      EXPECT_EQ(tracker.tracks().size(), 1u);
+      if (tracker.tracks().size() != 1) return err;
+      if (k == 15) {
+        EXPECT_EQ(tracker.tracks()[0].cls, ObstacleClass::kDynamic);
+      }
+      // Where the coasting filter is, 4 frames after the body went out of sight.
+      if (k == 24) err = tracker.tracks()[0].kf.position().y() - y;
+    }
+    return err;
+  };
+  // THEN drawn to the part in view the filter coasts on behind the body (and slower);
+  // with the part's position taken as the noisier observation it is, nearer the body
+  // (measured: 0.153 and 0.106 m behind)
+  const double plain = run(1.0), held = run(4.0);
+  EXPECT_LT(plain, -0.13);
+  EXPECT_LT(std::abs(held), 0.75 * std::abs(plain));
+  std::printf("hidden edge: filter %.3f m from the body at 1, %.3f m at 4\n", plain, held);
 }
 
 struct DuplicateResult {

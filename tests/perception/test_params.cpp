@@ -68,6 +68,8 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.reid_gate, d.reid_gate);
   EXPECT_EQ(p.reid_time, d.reid_time);
   EXPECT_EQ(p.reid_reversal, d.reid_reversal);
+  EXPECT_EQ(p.reid_reversal_accel, d.reid_reversal_accel);
+  EXPECT_EQ(p.reid_reversal_carry, d.reid_reversal_carry);
   EXPECT_EQ(p.position_update_without_velocity, d.position_update_without_velocity);
   EXPECT_EQ(p.track_point_depth_fraction, d.track_point_depth_fraction);
   EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);
@@ -83,6 +85,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.kf.maneuver_min_window, d.kf.maneuver_min_window);
   EXPECT_EQ(p.kf.border_guard, d.kf.border_guard);
   EXPECT_EQ(p.kf.border_velocity_noise, d.kf.border_velocity_noise);
+  EXPECT_EQ(p.kf.hidden_edge_position_noise, d.kf.hidden_edge_position_noise);
   EXPECT_EQ(p.kf.border_depth_velocity_noise, d.kf.border_depth_velocity_noise);
   EXPECT_EQ(p.kf.occlusion_guard, d.kf.occlusion_guard);
   EXPECT_EQ(p.kf.accel_input, d.kf.accel_input);
@@ -170,6 +173,7 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"kf.still_q_diag", [](PerceptionParams& p) { p.kf.still_q_diag = {1, 1, 1}; }},
       {"kf.still_r_diag", [](PerceptionParams& p) { p.kf.still_r_diag = {1, 1, 1, 1, 1, 0}; }},
       {"kf.border_velocity_noise", [](PerceptionParams& p) { p.kf.border_velocity_noise = 0.5; }},
+      {"kf.hidden_edge_position_noise", [](PerceptionParams& p) { p.kf.hidden_edge_position_noise = 0.5; }},
       {"kf.border_depth_velocity_noise", [](PerceptionParams& p) { p.kf.border_depth_velocity_noise = -1; }},
       {"feature.max_points", [](PerceptionParams& p) { p.feature.max_points = 0; }},
       {"feature.max_variance", [](PerceptionParams& p) { p.feature.max_variance = 0; }},

@@ -58,10 +58,12 @@ Validation PerceptionParams::validate() const {
       require_non_negative("reid_max_feature_distance", reid_max_feature_distance),
       require_positive("reid_gate", reid_gate),
       require_positive("reid_time", reid_time),
+      require_non_negative("reid_reversal_carry", reid_reversal_carry),
       require_positive("occlusion_velocity_noise", occlusion_velocity_noise),
       require_non_negative("occlusion_velocity_max_camera_speed", occlusion_velocity_max_camera_speed),
       require_non_negative("max_observed_speed", max_observed_speed),
       require_range("kf.border_velocity_noise", kf.border_velocity_noise, 1.0, 1e6),
+      require_range("kf.hidden_edge_position_noise", kf.hidden_edge_position_noise, 1.0, 1e6),
       require_range("kf.border_depth_velocity_noise", kf.border_depth_velocity_noise, 0.0, 1e6),
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
@@ -144,6 +146,8 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("position_update_without_velocity", p.position_update_without_velocity);
   r.get("reid_time", p.reid_time);
   r.get("reid_reversal", p.reid_reversal);
+  r.get("reid_reversal_accel", p.reid_reversal_accel);
+  r.get("reid_reversal_carry", p.reid_reversal_carry);
   r.get("reid_duplicate_color_distance", p.reid_duplicate_color_distance);
   r.get("use_feature_vector", p.use_feature_vector);
   r.get("use_track_point", p.use_track_point);
@@ -193,6 +197,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
     c.get("maneuver_min_window", p.kf.maneuver_min_window);
     c.get("border_guard", p.kf.border_guard);
     c.get("border_velocity_noise", p.kf.border_velocity_noise);
+    c.get("hidden_edge_position_noise", p.kf.hidden_edge_position_noise);
     c.get("border_depth_velocity_noise", p.kf.border_depth_velocity_noise);
     c.get("occlusion_guard", p.kf.occlusion_guard);
     c.get("accel_input", p.kf.accel_input);

@@ -30,6 +30,9 @@ Tracker::Tracker(const PerceptionParams& p) : p_(p), registration_(p.shape) {
 }
 
 Eigen::Vector3d Tracker::control_input(Track& tr, double dt) const {
+  // reid_reversal_carry: a turn seen back goes on turning, up to the speed it went.
+  if (tr.accel.isZero() && tr.t_filter < tr.carry_until && tr.kf.velocity().norm() < tr.carry_speed)
+    return tr.carry_accel;
   if (!tr.accel.isZero() || !p_.kf.coast_brake || tr.brake.isZero() ||
       tr.cls != ObstacleClass::kDynamic)
     return tr.accel;
@@ -382,6 +385,13 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           tr.velocity_obs += 0.5 * obs_age * tr.accel;
         }
       }
+      // reid_reversal_carry: no significant fit yet after a turn seen back, the turn's
+      // acceleration (the pair's lag referred to now as with a fit's).
+      if (tr.accel.isZero() && t < tr.carry_until && tr.has_velocity_obs &&
+          tr.kf.velocity().norm() < tr.carry_speed) {
+        tr.accel = tr.carry_accel;
+        tr.velocity_obs += 0.5 * obs_age * tr.accel;
+      }
       // kf.coast_brake: a velocity observation renews the brake or drops it.
       if (tr.has_velocity_obs)
         tr.brake = tr.accel.dot(tr.velocity_obs) < 0 ? tr.accel : Eigen::Vector3d::Zero();
@@ -392,7 +402,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       Vec6 z;
       z << c.position, tr.velocity_obs;  // x_t = [p^m_2, \hat{v}^m_2] (eq. 7)
       // An occlusion pair's velocity is noisier (a free edge swings with the limbs).
-      Mat6 r = this->r(tr);
+      Mat6 r = observation_noise(tr, c);
       if (tr.occlusion_obs) r.block<3, 3>(3, 3) *= p_.occlusion_velocity_noise;
       if (tr.border_obs && tr.cls == ObstacleClass::kDynamic)
         r.block<3, 3>(3, 3) *= p_.kf.border_velocity_noise;
@@ -464,7 +474,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       }
     }
     if (!tr.has_velocity_obs && p_.position_update_without_velocity)
-      tr.kf.update_position(c.position, r(tr));
+      tr.kf.update_position(c.position, observation_noise(tr, c));
     set_observation(tr, c, tr.cls == ObstacleClass::kDynamic ? tr.kf.position() : c.position);
     hold_extent(tr, t, p_.size_hold_time);
     if (to_map) {
@@ -525,6 +535,37 @@ void Tracker::remember_lost(const Track& tr) {
   lost_.push_back(tr);  // t_filter: the time its prediction refers to (the loss)
 }
 
+std::optional<Tracker::Turn> Tracker::turned_unseen(const Track& tr, TimeS t,
+                                                     const Eigen::Vector3d& seen) const {
+  const double gap = t - tr.last_matched;
+  if (!p_.reid_reversal || !camera_still() || gap < 0.5 * p_.d_t) return std::nullopt;
+  Eigen::Vector3d mean_v = (seen - tr.last_observed) / gap;
+  mean_v.z() = 0;
+  Eigen::Vector3d v = tr.kf.velocity();
+  v.z() = 0;
+  if (mean_v.dot(v) >= 0) return std::nullopt;  // on its way: no turn
+  if (!p_.reid_reversal_accel) {
+    // The mean over the gap, at most as fast as it went.
+    const double n = mean_v.norm(), lim = v.norm();
+    if (n > lim) mean_v *= lim / n;
+    return Turn{mean_v, Eigen::Vector3d::Zero(), 0.0};
+  }
+  // Constant acceleration through the gap from v at the loss: the way since is
+  // (v + v_now) / 2 x gap, so v_now = 2 mean - v (a turn that ends where it began
+  // comes back at the speed it went; on at v, v), no faster than v (a mover seen
+  // slowing into its turn is not taken to come back faster), the acceleration that
+  // takes v to it bounded by kf.accel_max.
+  const double speed = v.norm();
+  Eigen::Vector3d v_now = 2 * mean_v - v;
+  if (v_now.norm() > speed) v_now *= speed / v_now.norm();
+  Eigen::Vector3d a = (v_now - v) / gap;
+  if (a.norm() > p_.kf.accel_max) {
+    a *= p_.kf.accel_max / a.norm();
+    v_now = v + a * gap;
+  }
+  return Turn{v_now, a, speed};
+}
+
 bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   // Re-identification is by the feature vector: off with use_feature_vector false.
   if (p_.reid_max_feature_distance <= 0 || !p_.use_feature_vector) return false;
@@ -562,19 +603,16 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   Track& tr = tracks_[static_cast<std::size_t>(best - 1)];
   Vec6 x0;
   x0 << c.position, tr.kf.velocity();
-  // reid_reversal: back against its way, it turned round unseen. Its way since the
-  // loss (the mean over the gap, horizontal) instead, no faster than it went.
-  const double gap = t - tr.last_matched;
-  if (p_.reid_reversal && camera_still() && gap >= 0.5 * p_.d_t) {
-    Eigen::Vector3d mean_v = (c.position - tr.last_observed) / gap;
-    mean_v.z() = 0;
-    const Eigen::Vector3d v = tr.kf.velocity();
-    if (mean_v.dot(v) < 0) {
-      const double n = mean_v.norm(), lim = v.norm();
-      if (n > lim) mean_v *= lim / n;
-      x0.tail<3>() = mean_v;
-      ++counters_.reid_reversals;
-    }
+  // reid_reversal: back against its way, it turned round unseen.
+  tr.carry_until = -1e300;
+  if (const auto turn = turned_unseen(tr, t, c.position)) {
+    x0.tail<3>() = turn->v;
+    // reid_reversal_carry: still turning as it comes back; eq. 2's input until a fit
+    // of its own samples is significant, while slower than it went.
+    tr.carry_accel = turn->a;
+    tr.carry_until = t + p_.reid_reversal_carry;
+    tr.carry_speed = turn->speed;
+    ++counters_.reid_reversals;
   }
   tr.kf.init(x0, p0_);
   tr.t_filter = t;
@@ -649,6 +687,15 @@ void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation
     y.id = 0;  // removed with the dropped tracks, not remembered as lost
     ++counters_.duplicates_taken_over;
   }
+}
+
+Mat6 Tracker::observation_noise(const Track& tr, const ClusterObservation& c) const {
+  Mat6 r = this->r(tr);
+  // kf.hidden_edge_position_noise: a dynamic track's cluster seen in part.
+  if (tr.cls == ObstacleClass::kDynamic && p_.kf.hidden_edge_position_noise != 1.0 &&
+      (c.edge_hidden[0] || c.edge_hidden[1] || c.edge_occluded[0] || c.edge_occluded[1]))
+    r.block<3, 3>(0, 0) *= p_.kf.hidden_edge_position_noise;
+  return r;
 }
 
 bool Tracker::unconfirmed_mover(const Track& tr) const {

@@ -80,6 +80,12 @@ struct KalmanParams {
   /// mover entering beside a flying camera had its first velocity far off along the
   /// view. 0: as any pair.
   double border_depth_velocity_noise = 0.0;
+  /// A dynamic track's position observation from a cluster with an edge hidden by
+  /// the image border or beside a nearer surface (edge_occluded) has this many times
+  /// kf.r_diag's position noise (extension): the part in view is not the body, and its
+  /// centroid lies off the body's, toward the free side, by up to half its width;
+  /// drawn to it, the filter left the body and a new track took the rest. 1: as any.
+  double hidden_edge_position_noise = 1.0;
   /// While the count guard is off (the camera faster or turning faster than its
   /// count_guard_max_camera_speed / _rate), a displacement pair with a silhouette edge
   /// beside a nearer surface at either end (an occluder covers part of the obstacle)
@@ -229,6 +235,15 @@ struct PerceptionParams {
   /// the camera is still (count_guard_max_camera_speed / _rate) and after a gap of at
   /// least d_t / 2. false: the filter velocity of before the gap.
   bool reid_reversal = true;
+  /// With reid_reversal: the velocity of constant acceleration through the gap from
+  /// the velocity at the loss, 2 x the mean - that velocity (a turn that ends where it
+  /// began comes back at the speed it went), the acceleration bounded by kf.accel_max
+  /// (extension). false: the mean over the gap, at most as fast as it went.
+  bool reid_reversal_accel = true;
+  /// s, ... and that acceleration is eq. 2's input (and refers its velocity pairs to
+  /// now) for this long after the re-identification while no fit of the track's own
+  /// samples is significant (kf.accel_input's fit needs accel_window / 2 of them); 0: none.
+  double reid_reversal_carry = 0.4;
   /// A dynamic track left unmatched takes the cluster of an unconfirmed track born
   /// since its last match, within reid_gate of it and whose colour mean (M_C of eq. 1,
   /// 0-1) is closer than this to its own: a mover coming out from behind an occluder,

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dynavoid/common/types.hpp"
@@ -55,6 +56,12 @@ struct Track {
   /// velocity (else zero); its magnitude brakes the filter while no fit follows,
   /// down to rest.
   Eigen::Vector3d brake = Eigen::Vector3d::Zero();
+  /// reid_reversal_carry: the acceleration of a turn seen back, eq. 2's input (while
+  /// no fit is significant) until carry_until, while the filter is slower than
+  /// carry_speed.
+  Eigen::Vector3d carry_accel = Eigen::Vector3d::Zero();
+  TimeS carry_until = -1e300;
+  double carry_speed = 0;
   Eigen::Vector3d velocity_obs = Eigen::Vector3d::Zero();  ///< \hat{v}^m_2 this frame
   // Last observation, relative to the reported position (for coasting output).
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< reported position
@@ -194,6 +201,9 @@ class Tracker {
   /// An unknown track reporting its filter velocity (report_unconfirmed_velocity,
   /// unconfirmed_coast).
   bool unconfirmed_mover(const Track& tr) const;
+  /// R for tr's observation from cluster c (the still camera's or the moving one's;
+  /// kf.hidden_edge_position_noise).
+  Mat6 observation_noise(const Track& tr, const ClusterObservation& c) const;
   /// Eq. 2's a for tr's next prediction over dt: its fitted acceleration, else its
   /// brake against the filter's velocity (kf.coast_brake, while the camera is slow),
   /// dropped once the filter is at rest or the camera is not slow.
@@ -202,6 +212,14 @@ class Tracker {
   void remember_lost(const Track& tr);
   /// Re-identification of unmatched cluster k: continues a coasting dynamic track or
   /// re-creates a recently deleted one. True when it did.
+  /// reid_reversal: the velocity (and with reid_reversal_accel the acceleration) of
+  /// dynamic track tr seen again at `seen` after a gap in which its way opposes its
+  /// velocity (it turned round unseen); nullopt otherwise.
+  struct Turn {
+    Eigen::Vector3d v, a;
+    double speed;  ///< |v| at the loss (horizontal): the carried acceleration's limit
+  };
+  std::optional<Turn> turned_unseen(const Track& tr, TimeS t, const Eigen::Vector3d& seen) const;
   bool reidentify(TimeS t, int k, const ClusterObservation& c);
   // reid_duplicate_color_distance: an unmatched dynamic track takes the cluster of a young
   // unconfirmed track born since it was last matched, near it and like it.
