@@ -114,8 +114,9 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   border_depth_velocity_noise: 0.0  # such a pair's velocity noise along the optical axis (horizontal), + this many times
                           # its own (every track): moving replay vel_err 0.299 -> 0.287, flights at 30 even in collisions
                           # (+0.029 +- 0.055) but v_mean -0.09 m/s, l_traj +0.9 m: off (perception README, Accuracy)
-  hidden_edge_position_noise: 1.0  # a dynamic track's position noise, times r_diag's, for a cluster with an edge at the
-                          # image border or beside a nearer surface (seen in part: its centroid is off the body's); 1: as any
+  hidden_edge_position_noise: 4.0  # a dynamic track's position noise, times r_diag's, for a cluster with an edge at the
+                          # image border or beside a nearer surface (seen in part: its centroid is off the body's): hover
+                          # replay MOTA 0.929 -> 0.945, C 0.874 -> 0.897, vel_err even frame for frame; 1: as any
   occlusion_guard: true   # while the count guard is off (camera moving or turning), a pair with an edge beside a nearer
                           # surface at either end resets no manoeuvre and feeds no acceleration fit: moving-camera replay
                           # vel_err 0.355 -> 0.275 / 0.308 -> 0.249 m/s, hover unchanged; crossing-20 pipeline flights

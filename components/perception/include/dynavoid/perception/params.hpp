@@ -85,7 +85,7 @@ struct KalmanParams {
   /// kf.r_diag's position noise (extension): the part in view is not the body, and its
   /// centroid lies off the body's, toward the free side, by up to half its width;
   /// drawn to it, the filter left the body and a new track took the rest. 1: as any.
-  double hidden_edge_position_noise = 1.0;
+  double hidden_edge_position_noise = 4.0;
   /// While the count guard is off (the camera faster or turning faster than its
   /// count_guard_max_camera_speed / _rate), a displacement pair with a silhouette edge
   /// beside a nearer surface at either end (an occluder covers part of the obstacle)
