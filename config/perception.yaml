@@ -124,7 +124,8 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
   accel_input: true       # eq. 2's a_{t-1} from a quadratic fit of the track points (extension); false: 0 (paper)
   accel_window: 0.5       # s, track-point samples of that fit (at least 5, spanning half of it)
   accel_max: 4.0          # m/s^2, bound on the estimate
-  accel_min_snr: 2.0      # the along-track estimate is used when above this many of its standard deviations; 0: always
+  accel_min_snr: 4.0      # the along-track estimate is used when above this many of its standard deviations; 0: always
+                          # (residuals taken as independent, and a gait's are not: hover replay 0.194 -> 0.190 against 2)
   accel_horizontal: true  # the way travelled in the horizontal plane (ground movers; a gait's vertical jitter tilted a 3-D
                           # one upright near a turn's apex: hover vel_err 0.215 against 0.241 m/s); false: 3-D (fliers)
   accel_max_camera_speed: 0.5  # m/s, only while the camera is slower (a moving camera's track points drift with

@@ -671,6 +671,7 @@ struct TurnResult {
   double mean_vx = 0;       ///< mean |v_x| of the filter over the turn (the truth: 0)
   double max_accel_z = 0;   ///< largest |a_z| fed to the prediction
   double mean_vz = 0;       ///< mean |v_z| of the filter over the turn (the truth: 0)
+  double fed_frames = 0;    ///< frames of the turn (t in [0.9, 1.9] s) with an a_y fed
 };
 
 // camera_speed: the camera flies along -x (away from the face) at this speed.
@@ -703,6 +704,7 @@ TurnResult run_turn(bool accel, double camera_speed = 0.0, double swing = 0.0, d
       r.max_accel_z = std::max(r.max_accel_z, std::abs(tr.accel.z()));
       if (k == 36) r.accel_y_mid = tr.accel.y();
       if (t >= 0.9 && t <= 1.9) {
+        if (tr.accel.y() != 0) ++r.fed_frames;
         r.mean_err += std::abs(tr.kf.velocity().y() - turning_vy(t));
         r.mean_vx += std::abs(tr.kf.velocity().x());
         r.mean_vz += std::abs(tr.kf.velocity().z());
@@ -773,9 +775,13 @@ TEST(PerceptionEstimator, AccelerationInputIsOffWhileTheCameraTurns) {
   // over their surfaces, which the fit reads as acceleration)
   EXPECT_EQ(turning.accel_y_mid, 0.0);
   EXPECT_EQ(turning.max_accel_x, 0.0);
+  EXPECT_EQ(turning.fed_frames, 0);
   // GIVEN it yawing at 0.2 rad/s, below the gate: THEN the turn's deceleration is fed
+  // where the fit finds it significant (kf.accel_min_snr 4: on 23 of the turn's
+  // frames, against 31 from the still camera; the yaw's slide makes the fit noisier)
   const TurnResult slow = run_turn(true, 0.0, 0.0, 0.0, true, 0.2);
-  EXPECT_NEAR(slow.accel_y_mid, -3.0, 1.0);
+  EXPECT_GE(slow.fed_frames, 15);
+  EXPECT_LT(slow.mean_err, 0.5 * run_turn(false, 0.0, 0.0, 0.0, true, 0.2).mean_err);
 }
 
 TEST(PerceptionEstimator, StillCameraNoiseFollowsATurnOnlyWhileTheCameraIsStill) {

@@ -101,8 +101,9 @@ struct KalmanParams {
   double accel_window = 0.5;  ///< s, track-point samples of the fit (at least 5, spanning half)
   double accel_max = 4.0;     ///< m/s^2, bound on the estimate's magnitude
   /// The along-track estimate is used only when it exceeds this many of its standard
-  /// deviations (from the fit's residuals); 0: always.
-  double accel_min_snr = 2.0;
+  /// deviations (from the fit's residuals, taken as independent: a gait's swing makes
+  /// them anything but, and at 2 it passed as acceleration); 0: always.
+  double accel_min_snr = 4.0;
   /// The way travelled (the fit's principal direction) in the horizontal plane: the
   /// obstacles walk, run and roll on the ground, and near a turn's apex, where the
   /// way in the window is short, the track point's vertical jitter with the gait
@@ -237,8 +238,9 @@ struct PerceptionParams {
   bool reid_reversal = true;
   /// With reid_reversal: the velocity of constant acceleration through the gap from
   /// the velocity at the loss, 2 x the mean - that velocity (a turn that ends where it
-  /// began comes back at the speed it went), the acceleration bounded by kf.accel_max
-  /// (extension). false: the mean over the gap, at most as fast as it went.
+  /// began comes back at the speed it went), no faster than it went, the acceleration
+  /// bounded by kf.accel_max (extension). false: the mean over the gap, at most as
+  /// fast as it went.
   bool reid_reversal_accel = true;
   /// s, ... and that acceleration is eq. 2's input (and refers its velocity pairs to
   /// now) for this long after the re-identification while no fit of the track's own
