@@ -30,9 +30,7 @@ Tracker::Tracker(const PerceptionParams& p) : p_(p), registration_(p.shape) {
 }
 
 Eigen::Vector3d Tracker::control_input(Track& tr, double dt) const {
-  // reid_reversal_carry: a turn seen back goes on turning, up to the speed it went.
-  if (tr.accel.isZero() && tr.t_filter < tr.carry_until && tr.kf.velocity().norm() < tr.carry_speed)
-    return tr.carry_accel;
+  if (carrying(tr, tr.t_filter)) return tr.carry_accel;
   if (!tr.accel.isZero() || !p_.kf.coast_brake || tr.brake.isZero() ||
       tr.cls != ObstacleClass::kDynamic)
     return tr.accel;
@@ -387,8 +385,7 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       }
       // reid_reversal_carry: no significant fit yet after a turn seen back, the turn's
       // acceleration (the pair's lag referred to now as with a fit's).
-      if (tr.accel.isZero() && t < tr.carry_until && tr.has_velocity_obs &&
-          tr.kf.velocity().norm() < tr.carry_speed) {
+      if (tr.has_velocity_obs && carrying(tr, t)) {
         tr.accel = tr.carry_accel;
         tr.velocity_obs += 0.5 * obs_age * tr.accel;
       }
@@ -687,6 +684,12 @@ void Tracker::take_over_duplicates(TimeS t, const std::vector<ClusterObservation
     y.id = 0;  // removed with the dropped tracks, not remembered as lost
     ++counters_.duplicates_taken_over;
   }
+}
+
+bool Tracker::carrying(const Track& tr, TimeS t) const {
+  // reid_reversal_carry: a turn seen back goes on turning, up to the speed it went,
+  // while no fit of its own is significant.
+  return tr.accel.isZero() && t < tr.carry_until && tr.kf.velocity().norm() < tr.carry_speed;
 }
 
 Mat6 Tracker::observation_noise(const Track& tr, const ClusterObservation& c) const {

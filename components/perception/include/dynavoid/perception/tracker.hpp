@@ -204,6 +204,9 @@ class Tracker {
   /// R for tr's observation from cluster c (the still camera's or the moving one's;
   /// kf.hidden_edge_position_noise).
   Mat6 observation_noise(const Track& tr, const ClusterObservation& c) const;
+  /// reid_reversal_carry: tr's carried acceleration applies at t (no fit of its own,
+  /// within the carry's time, slower than it went).
+  bool carrying(const Track& tr, TimeS t) const;
   /// Eq. 2's a for tr's next prediction over dt: its fitted acceleration, else its
   /// brake against the filter's velocity (kf.coast_brake, while the camera is slow),
   /// dropped once the filter is at rest or the camera is not slow.
