@@ -53,6 +53,12 @@ track_point_bearing: cluster  # track point: depth = mean camera z of the n_c cl
                           # middle (middle part's centroid), cluster (overlap points' centroid)
 track_point_depth_fraction: 1.0  # track point depth = mean camera z of the closest
                           # max(n_c, this share) of the middle part's points; 0: n_c closest (paper)
+track_point_band: 0.2     # a cluster at least track_point_band_min_height tall: its track point across the view
+                          # and in depth is the centroid of its top 20 % (at least n_c points; a person's head and
+                          # shoulders: the limbs swing below), its height the whole cluster's (extension); hover
+                          # replay vel_err 0.190 -> 0.167 m/s, B 0.172 -> 0.155, C 0.215 -> 0.195, crossing-20
+                          # pipeline flights -0.029 +- 0.057 collisions a world (seeds 2001-2240); 0: off
+track_point_band_min_height: 1.0  # m
 max_count_change: 0.15    # pairs whose cluster sizes differ by more than this share give no
                           # velocity observation (merge/split/occlusion); 0: off
 merge_split: true         # a cluster holding two tracks' predictions (tracks apart in the previous frame,

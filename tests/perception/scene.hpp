@@ -106,6 +106,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.merge_split = false;
   p.match_position_weight = 0;
   p.track_point_window_quantile = 0;
+  p.track_point_band = 0;
   return p;
 }
 

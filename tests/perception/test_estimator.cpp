@@ -431,6 +431,53 @@ TEST(PerceptionEstimator, TrackPointDepthFromAShareOfTheMiddlePartIgnoresASwingi
   EXPECT_EQ(fast_obs[1], 0);
 }
 
+TEST(PerceptionEstimator, TrackPointBandHoldsStillWhileAPersonsLimbsSwing) {
+  double spread_x[2] = {0, 0}, spread_y[2] = {0, 0};
+  const double bands[2] = {0.0, 0.2};
+  for (int m = 0; m < 2; ++m) {
+    // GIVEN a still person-sized face (0.4 m wide, 1.7 m tall) 5 m ahead whose "limbs"
+    // come into view for 6 frames and go behind it for 6 (d_t apart): a thigh 0.2 m in
+    // front of its middle and a hand beside it, both below the shoulders
+    PerceptionParams p = paper();
+    p.track_point_bearing = TrackPointBearing::kCluster;
+    p.track_point_depth_fraction = 1.0;
+    p.track_point_band = bands[m];
+    p.s_c = 1000;  // keep the track, to watch its track point
+    Perception per(p);
+    const Pose cam = camera_pose({0, 0, 1});
+    double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+    for (int k = 0; k < 60; ++k) {
+      std::vector<PointRGB> pts;
+      add_front_face(pts, 5.0, 0.0, 0.9, 0.2, 0.85, 0.05, 150, 120, 90);
+      if ((k / 6) % 2 == 0) {
+        add_front_face(pts, 4.8, 0.0, 0.7, 0.05, 0.2, 0.05, 150, 120, 90);  // thigh
+        add_front_face(pts, 5.0, 0.3, 0.9, 0.05, 0.1, 0.05, 150, 120, 90);  // hand
+      }
+      per.process(cloud_at(k * kFrame, pts), cam, intrinsics());
+      ASSERT_EQ(per.clusters().size(), 1u) << k;
+      const Eigen::Vector3d tp = per.clusters()[0].track_point;
+      lo_x = std::min(lo_x, tp.x());
+      hi_x = std::max(hi_x, tp.x());
+      lo_y = std::min(lo_y, tp.y());
+      hi_y = std::max(hi_y, tp.y());
+      if (m == 1) {
+        // THEN with the band it is the top's: at the face's depth, on its middle
+        EXPECT_NEAR(tp.x(), 5.0, 1e-3) << k;
+        EXPECT_NEAR(tp.y(), 0.0, 1e-3) << k;
+      }
+    }
+    spread_x[m] = hi_x - lo_x;
+    spread_y[m] = hi_y - lo_y;
+  }
+  // THEN without it the middle part's depth follows the thigh (27 of its 112 points
+  // 0.2 m nearer: 0.05 m) and the centroid's bearing the hand (15 of 357 points 0.3 m
+  // aside: 0.013 m), 0.25 m/s over d_t; with it neither moves
+  EXPECT_GT(spread_x[0], 0.03);
+  EXPECT_GT(spread_y[0], 0.008);
+  EXPECT_LT(spread_x[1], 1e-3);
+  EXPECT_LT(spread_y[1], 1e-3);
+}
+
 namespace {
 // A yellow (or, with other_colour, blue) 0.5 x 0.5 face 4 m ahead at lateral y.
 Cloud coloured_face_at(double t, double y, bool other_colour) {

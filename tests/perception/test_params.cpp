@@ -72,6 +72,8 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.reid_reversal_carry, d.reid_reversal_carry);
   EXPECT_EQ(p.position_update_without_velocity, d.position_update_without_velocity);
   EXPECT_EQ(p.track_point_depth_fraction, d.track_point_depth_fraction);
+  EXPECT_EQ(p.track_point_band, d.track_point_band);
+  EXPECT_EQ(p.track_point_band_min_height, d.track_point_band_min_height);
   EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);
   EXPECT_EQ(p.max_count_change, d.max_count_change);
   EXPECT_EQ(p.count_guard_max_camera_speed, d.count_guard_max_camera_speed);
@@ -164,6 +166,9 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"reid_time", [](PerceptionParams& p) { p.reid_time = 0; }},
       {"track_point_depth_fraction", [](PerceptionParams& p) { p.track_point_depth_fraction = 1.5; }},
       {"track_point_depth_fraction", [](PerceptionParams& p) { p.track_point_depth_fraction = -0.1; }},
+      {"track_point_band", [](PerceptionParams& p) { p.track_point_band = 1.5; }},
+      {"track_point_band", [](PerceptionParams& p) { p.track_point_band = -0.1; }},
+      {"track_point_band_min_height", [](PerceptionParams& p) { p.track_point_band_min_height = -1; }},
       {"min_overlap_fraction", [](PerceptionParams& p) { p.min_overlap_fraction = 1.1; }},
       {"max_tracks", [](PerceptionParams& p) { p.max_tracks = 0; }},
       {"kf.q_diag", [](PerceptionParams& p) { p.kf.q_diag = {1, 1, 1, 1, 1}; }},
@@ -208,7 +213,7 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
 TEST(PerceptionParams, YamlOverridesAreRead) {
   const auto p = read_text(
       "d_m: 1.2\nn_c: 7\nuse_track_point: false\ndbscan: {eps: 0.25, min_pts: 10}\n"
-      "dynamic_hold_travel: 0.5\ntrack_point_depth_fraction: 0.25\n"
+      "dynamic_hold_travel: 0.5\ntrack_point_depth_fraction: 0.25\ntrack_point_band: 0.3\n"
       "reid_max_feature_distance: 0.3\nreid_gate: 1.5\nreid_time: 0.5\n"
       "position_update_without_velocity: false\n"
       "max_observed_speed: 6.5\n"
@@ -231,6 +236,7 @@ TEST(PerceptionParams, YamlOverridesAreRead) {
   EXPECT_FALSE(p.static_map.enabled);
   EXPECT_DOUBLE_EQ(p.dynamic_hold_travel, 0.5);
   EXPECT_DOUBLE_EQ(p.track_point_depth_fraction, 0.25);
+  EXPECT_DOUBLE_EQ(p.track_point_band, 0.3);
   EXPECT_DOUBLE_EQ(p.reid_max_feature_distance, 0.3);
   EXPECT_DOUBLE_EQ(p.reid_gate, 1.5);
   EXPECT_DOUBLE_EQ(p.reid_time, 0.5);

@@ -177,13 +177,16 @@ TEST(PerceptionTrackPoint, RecedingObstacleVelocityWithTheProjectDefaults) {
 
 TEST(PerceptionShapeVelocity, ASwingingLegDoesNotSwingTheVelocity) {
   // GIVEN the walker-like body crossing at 1 m/s with its leg swinging, a hovering
-  // camera, and the velocity observation from the shape registration or from the
-  // track point (the same samples, d_t apart)
-  double err_shape = 0, err_tp = 0;
-  for (const bool shape : {true, false}) {
+  // camera, and the velocity observation from the shape registration, from the track
+  // point of the whole cluster (track_point_band 0), or from the shipped track point
+  // (the top 20 % of the body's height), the same samples, d_t apart
+  enum Mode { kShape, kTrackPoint, kBand };
+  double err[3] = {0, 0, 0};
+  for (const Mode mode : {kShape, kTrackPoint, kBand}) {
     PerceptionParams p;
     p.static_map.enabled = false;
-    p.shape.velocity = shape;
+    p.shape.velocity = mode == kShape;
+    if (mode != kBand) p.track_point_band = 0;
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
     // WHEN observed for 1 s at 30 Hz
@@ -198,16 +201,19 @@ TEST(PerceptionShapeVelocity, ASwingingLegDoesNotSwingTheVelocity) {
       ++n;
     }
     ASSERT_GT(n, 15);
-    (shape ? err_shape : err_tp) = sum / n;
-    EXPECT_EQ(per.tracker().counters().shape_observations > 0, shape);
+    err[mode] = sum / n;
+    EXPECT_EQ(per.tracker().counters().shape_observations > 0, mode == kShape);
   }
   // THEN while the leg moves more than common_radius (0.1 m) against the torso over
   // d_t, the registration lays the torso on itself and its velocity is the body's;
   // while it moves less, the leg is on the common surface and both follow it as the
-  // track point does: about 0.21 against 0.33 m/s here
-  EXPECT_LT(err_shape, 0.25);
-  EXPECT_LT(err_shape, 0.7 * err_tp);
-  std::printf("mean velocity error: shape %.3f m/s, track point %.3f m/s\n", err_shape, err_tp);
+  // whole cluster's track point does: about 0.21 against 0.33 m/s here
+  EXPECT_LT(err[kShape], 0.25);
+  EXPECT_LT(err[kShape], 0.7 * err[kTrackPoint]);
+  // and the top of the body, above the swinging leg, moves with the body alone
+  EXPECT_LT(err[kBand], 0.05);
+  std::printf("mean velocity error: shape %.3f m/s, track point %.3f m/s, top band %.3f m/s\n",
+              err[kShape], err[kTrackPoint], err[kBand]);
 }
 
 TEST(PerceptionShapeVelocity, OffWhileTheCameraMovesFasterThanItsGate) {

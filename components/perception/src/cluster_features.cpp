@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace dynavoid::perception {
 
@@ -174,29 +175,52 @@ void ClusterFeatureExtractor::compute(const std::vector<PointRGB>& points,
       // face the n_c closest points are a random subset (depth-noise ties) whose
       // lateral mean jitters; a centroid of many points does not. kMiddle: the
       // middle part's candidates; kCluster: the cluster's overlap points.
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      double zc = 0, nm = 0;
-      if (p_.track_point_bearing == TrackPointBearing::kMiddle) {
-        for (const auto& [z, i] : candidates_) {
-          const auto& q = points[i];
-          c += Eigen::Vector3d(q.x, q.y, q.z);
-          zc += z;
+      // The centroid of the points `use` keeps (of the middle part's candidates or of
+      // the cluster's overlap points), moved along its ray to camera depth z (their own
+      // mean depth without z); nullopt without n_min of them.
+      const auto on_ray = [&](bool middle, auto&& use, std::optional<double> z,
+                              double n_min) -> std::optional<Eigen::Vector3d> {
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        double zc = 0, nm = 0;
+        if (middle) {
+          for (const auto& [zi, i] : candidates_) {
+            if (!use(i)) continue;
+            const auto& q = points[i];
+            c += Eigen::Vector3d(q.x, q.y, q.z);
+            zc += zi;
+            nm += 1;
+          }
+        } else {
+          for (std::size_t k = 0; k < count; ++k) {
+            const std::uint32_t i = idx[k];
+            if ((use_overlap && !overlap[i]) || !use(i)) continue;
+            const auto& q = points[i];
+            c += Eigen::Vector3d(q.x, q.y, q.z);
+            zc += cam[i].z();
+            nm += 1;
+          }
         }
-        nm = static_cast<double>(candidates_.size());
-      } else {
-        for (std::size_t k = 0; k < count; ++k) {
-          const std::uint32_t i = idx[k];
-          if (use_overlap && !overlap[i]) continue;
-          const auto& q = points[i];
-          c += Eigen::Vector3d(q.x, q.y, q.z);
-          zc += cam[i].z();
-          nm += 1;
-        }
-      }
-      if (nm > 0) {
+        if (nm < std::max(n_min, 1.0)) return std::nullopt;
         c /= nm;
         zc /= nm;
-        if (zc > 0) out.track_point = camera_centre + (z_closest / zc) * (c - camera_centre);
+        if (!(zc > 0)) return std::nullopt;
+        return Eigen::Vector3d(camera_centre + (z.value_or(zc) / zc) * (c - camera_centre));
+      };
+      const bool middle = p_.track_point_bearing == TrackPointBearing::kMiddle;
+      if (const auto tp = on_ray(middle, [](std::uint32_t) { return true; }, z_closest, 1)) {
+        out.track_point = *tp;
+        // track_point_band: across the view and in depth, a tall cluster's track point
+        // is its top's centroid at the top's own depth (a person's head and shoulders,
+        // which the limbs swing below: the middle part's nearest depth is a swinging
+        // hand or thigh); its height stays the whole cluster's, so that a cluster
+        // growing past the minimum height (out from behind an occluder) does not jump.
+        const double height = hi.z() - lo.z();
+        if (p_.track_point_band > 0 && height >= p_.track_point_band_min_height) {
+          const double z_min = hi.z() - p_.track_point_band * height;
+          if (const auto top = on_ray(false, [&](std::uint32_t i) { return points[i].z >= z_min; },
+                                      std::nullopt, p_.n_c))
+            out.track_point.head<2>() = top->head<2>();
+        }
       }
     }
     out.has_track_point = true;

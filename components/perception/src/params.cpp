@@ -67,6 +67,8 @@ Validation PerceptionParams::validate() const {
       require_range("kf.border_depth_velocity_noise", kf.border_depth_velocity_noise, 0.0, 1e6),
       require_range("reid_duplicate_color_distance", reid_duplicate_color_distance, 0.0, 1.0),
       require_range("track_point_depth_fraction", track_point_depth_fraction, 0.0, 1.0),
+      require_range("track_point_band", track_point_band, 0.0, 1.0),
+      require_non_negative("track_point_band_min_height", track_point_band_min_height),
       require_non_negative("shape.max_camera_speed", shape.max_camera_speed),
       require_non_negative("shape.max_camera_rate", shape.max_camera_rate),
       require_range("shape.max_points", shape.max_points, 8, 100000),
@@ -162,6 +164,8 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
                                  "must be closest, middle or cluster (got '" + b + "')");
   }
   r.get("track_point_depth_fraction", p.track_point_depth_fraction);
+  r.get("track_point_band", p.track_point_band);
+  r.get("track_point_band_min_height", p.track_point_band_min_height);
   r.get("max_count_change", p.max_count_change);
   r.get("merge_split", p.merge_split);
   r.get("merge_split_min_separation", p.merge_split_min_separation);

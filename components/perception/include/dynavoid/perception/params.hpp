@@ -267,6 +267,13 @@ struct PerceptionParams {
   /// middle part's candidates); 0 = the n_c closest only (the paper). A share of the
   /// front surface is a steadier depth than the n_c closest voxels (a swinging limb).
   double track_point_depth_fraction = 1.0;
+  /// Track point band (extension): the track point of a cluster at least
+  /// track_point_band_min_height tall is, across the view and in depth, the centroid of
+  /// its points in the top track_point_band share of its height (with at least n_c of
+  /// them), at their own mean depth: a person's head and shoulders, which the limbs
+  /// swing below; its height stays the whole cluster's. 0: off.
+  double track_point_band = 0.2;
+  double track_point_band_min_height = 1.0;  ///< m
   /// Merge split (extension): a cluster that holds the predicted positions of two or
   /// more tracks matched to separate clusters in the previous frame (at least one of
   /// them dynamic), and is bigger than the largest of their clusters by
