@@ -128,7 +128,9 @@ kf:                       # constant-velocity Kalman filter (eq. 2-7), order [px
                           # vel_err 0.355 -> 0.275 / 0.308 -> 0.249 m/s, hover unchanged; crossing-20 pipeline flights
                           # vel_err 0.428 -> 0.373, collisions +0.10 +- 0.11 a world (seeds 501-620, 141-260); false: as any pair
   accel_input: true       # eq. 2's a_{t-1} from a quadratic fit of the track points (extension); false: 0 (paper)
-  accel_window: 0.5       # s, track-point samples of that fit (at least 5, spanning half of it)
+  accel_window: 0.35      # s, track-point samples of that fit (at least 5, spanning half of it); 0.5 before the
+                          # head-and-shoulders track point (track_point_band), whose smoother samples afford a shorter
+                          # one: hover replay vel_err 0.167 -> 0.156 m/s, B 0.155 -> 0.147, C 0.195 -> 0.187
   accel_max: 4.0          # m/s^2, bound on the estimate
   accel_min_snr: 4.0      # the along-track estimate is used when above this many of its standard deviations; 0: always
                           # (residuals taken as independent, and a gait's are not: hover replay 0.194 -> 0.190 against 2)

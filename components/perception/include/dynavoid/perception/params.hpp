@@ -98,7 +98,7 @@ struct KalmanParams {
   /// accel_window, fed to the prediction (B a) and used to refer the velocity
   /// observation, a difference over ~d_t centred d_t/2 ago, to now. false: a = 0.
   bool accel_input = true;
-  double accel_window = 0.5;  ///< s, track-point samples of the fit (at least 5, spanning half)
+  double accel_window = 0.35;  ///< s, track-point samples of the fit (at least 5, spanning half)
   double accel_max = 4.0;     ///< m/s^2, bound on the estimate's magnitude
   /// The along-track estimate is used only when it exceeds this many of its standard
   /// deviations (from the fit's residuals, taken as independent: a gait's swing makes
