@@ -469,13 +469,15 @@ TEST(PerceptionEstimator, TrackPointBandHoldsStillWhileAPersonsLimbsSwing) {
     spread_x[m] = hi_x - lo_x;
     spread_y[m] = hi_y - lo_y;
   }
-  // THEN without it the middle part's depth follows the thigh (27 of its 112 points
-  // 0.2 m nearer: 0.05 m) and the centroid's bearing the hand (15 of 357 points 0.3 m
-  // aside: 0.013 m), 0.25 m/s over d_t; with it neither moves
+  // THEN without it the middle part's depth follows the thigh (a quarter of its
+  // points 0.2 m nearer: 0.042 m) and the centroid's bearing the hand (15 of 357
+  // points 0.3 m aside: 0.013 m), 0.2 m/s over d_t; with it neither moves
   EXPECT_GT(spread_x[0], 0.03);
   EXPECT_GT(spread_y[0], 0.008);
   EXPECT_LT(spread_x[1], 1e-3);
   EXPECT_LT(spread_y[1], 1e-3);
+  std::printf("track point spread (x, y): whole cluster %.3f, %.3f m; top band %.4f, %.4f m\n",
+              spread_x[0], spread_y[0], spread_x[1], spread_y[1]);
 }
 
 namespace {
