@@ -213,8 +213,6 @@ class Tracker {
   Eigen::Vector3d control_input(Track& tr, double dt) const;
   /// Keeps a deleted dynamic track for re-identification (reid_max_feature_distance).
   void remember_lost(const Track& tr);
-  /// Re-identification of unmatched cluster k: continues a coasting dynamic track or
-  /// re-creates a recently deleted one. True when it did.
   /// reid_reversal: the velocity (and with reid_reversal_accel the acceleration) of
   /// dynamic track tr seen again at `seen` after a gap in which its way opposes its
   /// velocity (it turned round unseen); nullopt otherwise.
@@ -223,6 +221,8 @@ class Tracker {
     double speed;  ///< |v| at the loss (horizontal): the carried acceleration's limit
   };
   std::optional<Turn> turned_unseen(const Track& tr, TimeS t, const Eigen::Vector3d& seen) const;
+  /// Re-identification of unmatched cluster k: continues a coasting dynamic track or
+  /// re-creates a recently deleted one. True when it did.
   bool reidentify(TimeS t, int k, const ClusterObservation& c);
   // reid_duplicate_color_distance: an unmatched dynamic track takes the cluster of a young
   // unconfirmed track born since it was last matched, near it and like it.
