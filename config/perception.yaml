@@ -61,6 +61,8 @@ track_point_band: 0.2     # a cluster at least track_point_band_min_height tall:
 track_point_band_min_height: 1.0  # m
 max_count_change: 0.15    # pairs whose cluster sizes differ by more than this share give no
                           # velocity observation (merge/split/occlusion); 0: off
+count_guard_fallback: true  # a dynamic track whose d_t pair the guard voids takes the sample nearest d_t ago
+                          # (>= d_t/2 old; after a manoeuvre the oldest since it) that the guard passes (extension)
 merge_split: true         # a cluster holding two tracks' predictions (tracks apart in the previous frame,
                           # one dynamic) and bigger than either's by max_count_change is divided
                           # among them by nearest centre (horizontal k-means) (extension)

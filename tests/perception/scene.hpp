@@ -84,6 +84,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.position_vertical_from_aabb = false;
   p.track_point_bearing = dynavoid::perception::TrackPointBearing::kClosest;
   p.max_count_change = 0;
+  p.count_guard_fallback = false;
   p.gate_last_observation = false;
   p.coast_clear_misses = 0;
   p.kf.maneuver_nis = 0;

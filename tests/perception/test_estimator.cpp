@@ -3,7 +3,7 @@
 // track point bearing, observed-position completion, count guard, second gate,
 // manoeuvre reset, dynamic release, seen-through coasting deletion, eq. 2's
 // acceleration input, the extent hold, the duplicate take-over, occlusion velocity,
-// the merge veto and the merge split.
+// the count guard's fallback, the merge veto and the merge split.
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -207,6 +207,74 @@ TEST(PerceptionEstimator, CountGuardHoldsOnlyWhileTheCameraIsSlow) {
 }
 
 namespace {
+// A 0.5 m wide face 4 m ahead at 1 m/s along +y, dynamic by frame 20. At frame 30 it
+// grows to 0.7 m tall (40 % more points, centred where it was) and speeds up to
+// 1.5 m/s. Returns the filter's speed error at frame 35 and the pairs the count guard
+// voided in frames 30-35.
+struct GrowResult {
+  double err = 0;
+  std::uint64_t voided = 0;
+  int observations = 0;  ///< velocity observations in frames 30-35
+  double obs_err = 0;    ///< largest |observed vy - 1.5| of them
+};
+GrowResult run_grow(bool fallback, int confirm) {
+  PerceptionParams p = paper();
+  p.track_point_bearing = TrackPointBearing::kCluster;
+  p.max_count_change = 0.15;
+  p.count_guard_fallback = fallback;
+  p.dynamic_confirm = confirm;
+  Perception per(p);
+  const Pose cam = camera_pose({0, 0, 1});
+  GrowResult r;
+  std::uint64_t before = 0;
+  double y = -1.0;
+  for (int k = 0; k <= 35; ++k) {
+    const double t = k * kFrame;
+    if (k > 0) y += (k <= 30 ? 1.0 : 1.5) * kFrame;
+    std::vector<PointRGB> pts;
+    add_front_face(pts, 4.0, y, 1.0, 0.25, k < 30 ? 0.25 : 0.35, 0.05, 200, 200, 40);
+    if (k == 30) before = per.tracker().counters().count_change_rejected;
+    per.process(cloud_at(t, pts), cam, intrinsics());
+    EXPECT_EQ(per.tracker().tracks().size(), 1u) << k;
+    if (per.tracker().tracks().empty()) return r;
+    const Track& tr = per.tracker().tracks()[0];
+    if (k >= 30 && tr.has_velocity_obs) {
+      ++r.observations;
+      r.obs_err = std::max(r.obs_err, std::abs(tr.velocity_obs.y() - 1.5));
+    }
+    if (k == 35) r.err = std::abs(tr.kf.velocity().y() - 1.5);
+  }
+  r.voided = per.tracker().counters().count_change_rejected - before;
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, CountGuardFallbackTakesTheNearerPairWhenTheFarEndChangedSize) {
+  // GIVEN a dynamic face that grows by 40 % and speeds up at once: the pairs reaching
+  // back over the growth are voided for d_t (the 6 frames until the sample d_t ago is
+  // of the grown face)
+  const GrowResult off = run_grow(false, 2);
+  // WHEN the fallback takes the sample nearest d_t ago whose size the guard passes
+  const GrowResult on = run_grow(true, 2);
+  std::printf("grown and faster: voided %llu / %llu pairs, %d / %d observations, filter error %.3f / %.3f m/s "
+              "(without / with the fallback)\n",
+              static_cast<unsigned long long>(off.voided), static_cast<unsigned long long>(on.voided),
+              off.observations, on.observations, off.err, on.err);
+  // THEN from d_t / 2 after the growth its pairs are of the grown face alone: the new
+  // speed, observed 3 frames earlier, and the filter nearer to it
+  EXPECT_EQ(off.voided, 6u);
+  EXPECT_EQ(off.observations, 0);
+  EXPECT_EQ(on.voided, 3u);
+  EXPECT_EQ(on.observations, 3);
+  EXPECT_LT(on.obs_err, 0.05);
+  EXPECT_LT(on.err, off.err - 0.1);
+  // AND a track not yet dynamic is left to the guard (a fragment's new track is not
+  // confirmed by it)
+  const GrowResult young = run_grow(true, 1000);
+  EXPECT_EQ(young.voided, off.voided);
+}
+
+namespace {
 // A face moving at 2 m/s along +y from y = -1 for 0.9 s, then reversing instantly.
 double reversing_y(double t) { return t < 0.9 ? -1.0 + 2.0 * t : 0.8 - 2.0 * (t - 0.9); }
 
@@ -312,6 +380,7 @@ TEST(PerceptionEstimator, PositionUpdateWithoutVelocityKeepsAMatchedTrackOnItsCl
     // pair is voided (its size changes by 30 % every 6 frames, d_t, from then on)
     PerceptionParams p = paper();
     p.max_count_change = 0.15;
+    p.count_guard_fallback = false;  // void the pairs inside a size block too
     p.position_update_without_velocity = pu;
     Perception per(p);
     const Pose cam = camera_pose({0, 0, 1});
@@ -1093,9 +1162,13 @@ struct EmergeResult {
 // grows from t = 0.12 s to 1.12 s, by more than the count guard's share over every
 // d_t; its -y edge is free, its +y edge lies against the nearer face.
 // still_noise: the still camera's Q and R (kf.still_q_diag / _r_diag, the default).
-EmergeResult run_emerge(bool occlusion, bool still_noise = false) {
+EmergeResult run_emerge(bool occlusion, bool still_noise = false, bool fallback = false) {
   PerceptionParams p;
   p.occlusion_velocity = occlusion;
+  // The occlusion pairs' own effect. With count_guard_fallback the dynamic face's
+  // later pairs are its visible part's once that is wide enough for the guard to
+  // pass pairs d_t / 2 long (CountGuardFallback... below).
+  p.count_guard_fallback = fallback;
   if (!still_noise) {  // one Q and R: the occlusion pairs' own effect
     p.kf.still_q_diag.clear();
     p.kf.still_r_diag.clear();
@@ -1145,6 +1218,17 @@ TEST(PerceptionEstimator, OcclusionVelocityFollowsAMoverComingOutFromBehindAnOcc
   EXPECT_LT(still.t_dynamic, 0.75);
   EXPECT_LT(still.vy, -0.6);
   std::printf("emerging, still camera's noise: dynamic at %.3f s, vy %.2f m/s\n", still.t_dynamic, still.vy);
+  // AND with count_guard_fallback (the default) as soon, but once the visible part is
+  // wide its pairs d_t / 2 long pass the guard: their velocity is the part's centre's
+  // (half the face's, as it grows), between that and the free edge's. This flat face
+  // is its worst case; in the hover scenes the person's band track point is nearer
+  // the body's own (perception README).
+  const EmergeResult fb = run_emerge(true, true, true);
+  EXPECT_GT(fb.t_dynamic, 0.12);
+  EXPECT_LT(fb.t_dynamic, 0.75);
+  EXPECT_LT(fb.vy, -0.5);
+  EXPECT_GT(fb.vy, still.vy);
+  std::printf("emerging, with the fallback: dynamic at %.3f s, vy %.2f m/s\n", fb.t_dynamic, fb.vy);
 }
 
 namespace {

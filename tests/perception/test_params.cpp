@@ -76,6 +76,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.track_point_band_min_height, d.track_point_band_min_height);
   EXPECT_EQ(p.track_point_bearing, d.track_point_bearing);
   EXPECT_EQ(p.max_count_change, d.max_count_change);
+  EXPECT_EQ(p.count_guard_fallback, d.count_guard_fallback);
   EXPECT_EQ(p.count_guard_max_camera_speed, d.count_guard_max_camera_speed);
   EXPECT_EQ(p.count_guard_max_camera_rate, d.count_guard_max_camera_rate);
   EXPECT_EQ(p.gate_last_observation, d.gate_last_observation);

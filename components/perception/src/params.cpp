@@ -167,6 +167,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("track_point_band", p.track_point_band);
   r.get("track_point_band_min_height", p.track_point_band_min_height);
   r.get("max_count_change", p.max_count_change);
+  r.get("count_guard_fallback", p.count_guard_fallback);
   r.get("merge_split", p.merge_split);
   r.get("merge_split_min_separation", p.merge_split_min_separation);
   r.get("merge_split_iterations", p.merge_split_iterations);

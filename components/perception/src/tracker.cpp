@@ -235,6 +235,15 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     // Velocity observation from the sample closest to d_t ago.
     double obs_age = 0;
     if (c.observable) {
+      // A pair whose point counts differ by more than max_count_change (relative)
+      // is a merge, split or occlusion, not a displacement: no velocity observation.
+      const auto count_ok = [&](const TrackSample& s) {
+        if (p_.max_count_change <= 0) return true;
+        if (!camera_still())
+          return true;
+        const double a = s.point_count, b = c.point_count;
+        return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
+      };
       int best = -1;
       double best_err = 0;
       const bool after_maneuver = t - tr.t_maneuver < p_.d_t;
@@ -259,15 +268,28 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
           best_err = err;
         }
       }
-      // A pair whose point counts differ by more than max_count_change (relative)
-      // is a merge, split or occlusion, not a displacement: no velocity observation.
-      const auto count_ok = [&](const TrackSample& s) {
-        if (p_.max_count_change <= 0) return true;
-        if (!camera_still())
-          return true;
-        const double a = s.point_count, b = c.point_count;
-        return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
-      };
+      // count_guard_fallback: a dynamic track's pair that the count guard would void
+      // is taken from the sample nearest d_t ago (at least d_t / 2 old; after a
+      // manoeuvre the oldest since it) whose count passes: the cluster changed at one
+      // end of the d_t pair (an occluder, a limb split off), not between the nearer two.
+      if (p_.count_guard_fallback && tr.cls == ObstacleClass::kDynamic && best >= 0 &&
+          !count_ok(tr.sample(best))) {
+        int alt = -1;
+        double alt_err = 0;
+        for (int i = 0; i < tr.hist_size; ++i) {
+          const TrackSample& s = tr.sample(i);
+          const double age = t - s.t;
+          if (age < (after_maneuver ? min_window : 0.5 * p_.d_t) || age > 2.0 * p_.d_t ||
+              (after_maneuver && s.t + 1e-9 < tr.t_maneuver) || !count_ok(s))
+            continue;
+          const double err = after_maneuver ? -age : std::abs(age - p_.d_t);
+          if (alt < 0 || err < alt_err) {
+            alt = i;
+            alt_err = err;
+          }
+        }
+        if (alt >= 0) best = alt;
+      }
       // edge_velocity: an edge hidden at either end and the other free at both.
       // occlusion_velocity: a pair the count guard rejects is used when an occluder
       // (or the border) hides one edge and the other is free: the count changed as the
