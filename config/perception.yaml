@@ -34,6 +34,9 @@ reid_max_feature_distance: 0.2  # re-identification: an unmatched cluster this c
                           # feature distance) to a lost dynamic track (coasting, or deleted less
                           # than reid_time ago) within reid_gate continues it; 0: off
 reid_gate: 2.0            # m, around the lost track's prediction or last observation
+reid_moving_max_velocity_change: 1.5  # m/s, from a moving camera no re-identification on a cluster whose mean
+                          # velocity since the loss differs from the track's by more than this (another mover
+                          # entering where it left); 0: off
 reid_time: 1.0            # s, how long a deleted dynamic track can be re-identified
 reid_reversal: true       # a re-identified track whose way since its loss (mean over the gap) opposes its
                           # velocity turned round unseen: that mean instead, at most as fast (camera still)

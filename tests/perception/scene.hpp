@@ -91,6 +91,7 @@ inline dynavoid::perception::PerceptionParams paper_method(bool map = false) {
   p.dynamic_release = 0;
   p.dynamic_hold_travel = 0;
   p.reid_max_feature_distance = 0;
+  p.reid_moving_max_velocity_change = 0;
   p.position_update_without_velocity = false;
   p.track_point_depth_fraction = 0;
   p.kf.accel_input = false;

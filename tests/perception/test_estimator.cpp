@@ -3,7 +3,8 @@
 // track point bearing, observed-position completion, count guard, second gate,
 // manoeuvre reset, dynamic release, seen-through coasting deletion, eq. 2's
 // acceleration input, the extent hold, the duplicate take-over, occlusion velocity,
-// the count guard's fallback, the merge veto and the merge split.
+// the count guard's fallback, the merge veto, the merge split and the moving
+// camera's re-identification check.
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -1041,6 +1042,62 @@ ClusterObservation cluster_at(double y, const FeatureVector& f, std::uint32_t co
   c.point_count = count;
   c.feature = f;
   return c;
+}
+
+namespace {
+// A mover at 2 m/s along +y from y = -1, dynamic by frame 29, leaves the view after
+// frame 29 (y = -0.03); at frame 55, 0.87 s on (its track deleted after t_kf, 0.7 s,
+// and kept for re-identification), a cluster with its feature vector comes in at
+// y_in. The camera moves at 2.5 m/s (moving) or hovers. Returns whether that cluster
+// continued the mover's track, and the track's velocity along y then.
+std::pair<bool, double> run_reenter(bool moving, double y_in, double max_change = 1.5) {
+  PerceptionParams p;
+  p.reid_moving_max_velocity_change = max_change;
+  Tracker tracker(p);
+  const FeatureVector f{0.15, 0.02, 0.1, 0.01, 0.05, 0.8, 0.8, 0.2, 0.01, 0.01, 0.01};
+  std::uint32_t id = 0;
+  for (int k = 0; k <= 55; ++k) {
+    const double t = k * kFrame;
+    tracker.set_camera_motion(moving ? 2.5 : 0.0, 0.0);
+    std::vector<ClusterObservation> cs;
+    if (k < 30) cs.push_back(cluster_at(-1.0 + 2.0 * t, f, 200));
+    if (k == 55) cs.push_back(cluster_at(y_in, f, 200));
+    tracker.step(t, cs);
+    if (k == 29)
+      for (const auto& tr : tracker.tracks())
+        if (tr.cls == ObstacleClass::kDynamic) id = tr.id;
+  }
+  EXPECT_NE(id, 0u) << "the mover was dynamic before it left";
+  for (const auto& tr : tracker.tracks())
+    if (tr.cluster >= 0) return {tr.id == id, tr.kf.velocity().y()};
+  return {false, NAN};
+}
+}  // namespace
+
+TEST(PerceptionEstimator, AMovingCameraDoesNotContinueATrackOnAnotherMoverEnteringWhereItLeft) {
+  // GIVEN a mover that left the view going +y at 2 m/s, and 0.87 s later a look-alike
+  // coming in 0.2 m behind where it left (its way since: -0.23 m/s)
+  const auto [moving_other, v_other] = run_reenter(true, -0.23);
+  // THEN from a moving camera it is another mover: a track of its own
+  EXPECT_FALSE(moving_other) << v_other;
+  // (without the check it continued the track, still going +y)
+  const auto [unchecked, v_unchecked] = run_reenter(true, -0.23, 0.0);
+  EXPECT_TRUE(unchecked);
+  EXPECT_GT(v_unchecked, 1.0);
+  // AND the mover itself, back in view where it went (1.73 m on: 2 m/s), continues its
+  // track and its velocity
+  const auto [moving_same, v_same] = run_reenter(true, 1.70);
+  EXPECT_TRUE(moving_same);
+  EXPECT_NEAR(v_same, 2.0, 0.3);
+  // AND from a hovering camera the look-alike is the mover turned round unseen
+  // (reid_reversal): continued, coming back
+  const auto [still_other, v_still] = run_reenter(false, -0.23);
+  EXPECT_TRUE(still_other);
+  EXPECT_LT(v_still, 0.0);
+  std::printf("re-entering: moving camera, look-alike behind: %s (without the check: %s at %.2f m/s); the "
+              "mover ahead: %s at %.2f m/s; hovering, look-alike behind: %s at %.2f m/s\n",
+              moving_other ? "continued" : "new track", unchecked ? "continued" : "new track", v_unchecked,
+              moving_same ? "continued" : "new track", v_same, still_other ? "continued" : "new track", v_still);
 }
 
 TEST(PerceptionEstimator, HiddenEdgePositionNoiseKeepsATrackOnABodySeenInPart) {

@@ -66,6 +66,7 @@ TEST(PerceptionParams, ConfigFileHoldsTheDefaults) {
   EXPECT_EQ(p.dynamic_hold_travel, d.dynamic_hold_travel);
   EXPECT_EQ(p.reid_max_feature_distance, d.reid_max_feature_distance);
   EXPECT_EQ(p.reid_gate, d.reid_gate);
+  EXPECT_EQ(p.reid_moving_max_velocity_change, d.reid_moving_max_velocity_change);
   EXPECT_EQ(p.reid_time, d.reid_time);
   EXPECT_EQ(p.reid_reversal, d.reid_reversal);
   EXPECT_EQ(p.reid_reversal_accel, d.reid_reversal_accel);
@@ -164,6 +165,7 @@ TEST(PerceptionParams, InvalidValuesNameTheKey) {
       {"dynamic_hold_travel", [](PerceptionParams& p) { p.dynamic_hold_travel = -0.1; }},
       {"reid_max_feature_distance", [](PerceptionParams& p) { p.reid_max_feature_distance = -1; }},
       {"reid_gate", [](PerceptionParams& p) { p.reid_gate = 0; }},
+      {"reid_moving_max_velocity_change", [](PerceptionParams& p) { p.reid_moving_max_velocity_change = -1; }},
       {"reid_time", [](PerceptionParams& p) { p.reid_time = 0; }},
       {"track_point_depth_fraction", [](PerceptionParams& p) { p.track_point_depth_fraction = 1.5; }},
       {"track_point_depth_fraction", [](PerceptionParams& p) { p.track_point_depth_fraction = -0.1; }},

@@ -57,6 +57,7 @@ Validation PerceptionParams::validate() const {
       require_non_negative("dynamic_hold_travel", dynamic_hold_travel),
       require_non_negative("reid_max_feature_distance", reid_max_feature_distance),
       require_positive("reid_gate", reid_gate),
+      require_non_negative("reid_moving_max_velocity_change", reid_moving_max_velocity_change),
       require_positive("reid_time", reid_time),
       require_non_negative("reid_reversal_carry", reid_reversal_carry),
       require_positive("occlusion_velocity_noise", occlusion_velocity_noise),
@@ -145,6 +146,7 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("dynamic_hold_travel", p.dynamic_hold_travel);
   r.get("reid_max_feature_distance", p.reid_max_feature_distance);
   r.get("reid_gate", p.reid_gate);
+  r.get("reid_moving_max_velocity_change", p.reid_moving_max_velocity_change);
   r.get("position_update_without_velocity", p.position_update_without_velocity);
   r.get("reid_time", p.reid_time);
   r.get("reid_reversal", p.reid_reversal);

@@ -591,6 +591,15 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
   // A cluster lying in the static map is the mapped obstacle (static_map_veto), not a
   // mover that passed in front of it or behind it.
   if (p_.static_map_veto && c.static_prior) return false;
+  // reid_moving_max_velocity_change: from a moving camera, the way since the loss
+  // agrees with the track's velocity.
+  const auto way_agrees = [&](const Track& tr) {
+    const double gap = t - tr.last_matched;
+    if (p_.reid_moving_max_velocity_change <= 0 || camera_still() || gap <= 0.1) return true;
+    Eigen::Vector3d dv = (c.position - tr.last_observed) / gap - tr.kf.velocity();
+    dv.z() = 0;
+    return dv.norm() <= p_.reid_moving_max_velocity_change;
+  };
   // Candidates: coasting dynamic tracks (index >= 0) and lost ones (-1 - index).
   int best = 0;
   double best_d = p_.reid_max_feature_distance;
@@ -602,6 +611,7 @@ bool Tracker::reidentify(TimeS t, int k, const ClusterObservation& c) {
     const double d2 = std::min((c.position - pred).squaredNorm(),
                                (c.position - tr.last_observed).squaredNorm());
     if (!(d2 < gate2)) return;
+    if (!way_agrees(tr)) return;
     const double d = feature_distance(tr.feature, c.feature);
     if (d < best_d) {
       best_d = d;

@@ -224,6 +224,14 @@ struct PerceptionParams {
   /// when use_feature_vector is false (it is the feature vector's job).
   double reid_max_feature_distance = 0.2;
   double reid_gate = 2.0;  ///< m
+  /// From a moving or turning camera (outside the count guard's limits), a lost or
+  /// coasting track is not continued on a cluster whose way since the loss (the
+  /// horizontal mean velocity over a gap of more than 0.1 s, from its last observed
+  /// position) differs from the track's filter velocity by more than this (m/s): a
+  /// cluster entering the view where the track left it, far short of where it went,
+  /// is another mover (it starts a track of its own). A still camera's movers that
+  /// turned unseen are reid_reversal's. 0 = off.
+  double reid_moving_max_velocity_change = 1.5;
   /// A matched cluster without a velocity observation (count change, newly
   /// appeared, no sample d_t old) still corrects the filter's position (H = [I 0]);
   /// false: the filter keeps its prediction (eq. 6, second branch).
