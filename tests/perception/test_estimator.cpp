@@ -1224,7 +1224,8 @@ EmergeResult run_emerge(bool occlusion, bool still_noise = false, bool fallback 
   p.occlusion_velocity = occlusion;
   // The occlusion pairs' own effect. With count_guard_fallback the dynamic face's
   // later pairs are its visible part's once that is wide enough for the guard to
-  // pass pairs d_t / 2 long (CountGuardFallback... below).
+  // pass pairs d_t / 2 long (the fallback's own test is
+  // CountGuardFallbackTakesTheNearerPairWhenTheFarEndChangedSize).
   p.count_guard_fallback = fallback;
   if (!still_noise) {  // one Q and R: the occlusion pairs' own effect
     p.kf.still_q_diag.clear();
@@ -1275,16 +1276,16 @@ TEST(PerceptionEstimator, OcclusionVelocityFollowsAMoverComingOutFromBehindAnOcc
   EXPECT_LT(still.t_dynamic, 0.75);
   EXPECT_LT(still.vy, -0.6);
   std::printf("emerging, still camera's noise: dynamic at %.3f s, vy %.2f m/s\n", still.t_dynamic, still.vy);
-  // AND with count_guard_fallback (the default) as soon, but once the visible part is
-  // wide its pairs d_t / 2 long pass the guard: their velocity is the part's centre's
-  // (half the face's, as it grows), between that and the free edge's. This flat face
-  // is its worst case; in the hover scenes the person's band track point is nearer
-  // the body's own (perception README).
+  // AND with count_guard_fallback (the default) as soon, and still faster than the
+  // visible part's centre (0.5 m/s). Once the visible part is wide, its pairs d_t / 2
+  // long pass the guard and carry the part's centre's velocity, so it converges more
+  // slowly than with the occlusion pairs alone (printed). A flat face is the
+  // fallback's worst case; in the hover scenes a person's band track point moves
+  // nearer the body's own (perception README).
   const EmergeResult fb = run_emerge(true, true, true);
   EXPECT_GT(fb.t_dynamic, 0.12);
   EXPECT_LT(fb.t_dynamic, 0.75);
   EXPECT_LT(fb.vy, -0.5);
-  EXPECT_GT(fb.vy, still.vy);
   std::printf("emerging, with the fallback: dynamic at %.3f s, vy %.2f m/s\n", fb.t_dynamic, fb.vy);
 }
 

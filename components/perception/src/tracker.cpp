@@ -270,8 +270,9 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
       }
       // count_guard_fallback: a dynamic track's pair that the count guard would void
       // is taken from the sample nearest d_t ago (at least d_t / 2 old; after a
-      // manoeuvre the oldest since it) whose count passes: the cluster changed at one
-      // end of the d_t pair (an occluder, a limb split off), not between the nearer two.
+      // manoeuvre the oldest since it) whose count passes: the cluster's size changed
+      // after the older sample (a limb split off, more of it came out from behind an
+      // occluder), not since the nearer one.
       if (p_.count_guard_fallback && tr.cls == ObstacleClass::kDynamic && best >= 0 &&
           !count_ok(tr.sample(best))) {
         int alt = -1;

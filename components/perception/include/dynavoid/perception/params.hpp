@@ -300,10 +300,11 @@ struct PerceptionParams {
   /// A dynamic track whose displacement pair the count guard voids takes, instead of
   /// none, the sample nearest d_t ago (at least d_t / 2 old, at most 2 d_t; after a
   /// manoeuvre the oldest since it, at least kf.maneuver_min_window old) whose count
-  /// the guard passes (extension). The cluster changed at the older end of the pair
-  /// (a limb split off, an occluder uncovered it), not between the nearer two. Only
-  /// for dynamic tracks: a fragment's new track is not confirmed by it. Before
-  /// occlusion_velocity, which takes a voided pair only when no such sample exists.
+  /// the guard passes (extension). The cluster's size changed after the older sample
+  /// (a limb split off, more of it came out from behind an occluder), not since the
+  /// nearer one. Only for dynamic tracks: a fragment's new track is not confirmed by
+  /// it. Before occlusion_velocity, which takes a voided pair only when no such
+  /// sample exists.
   bool count_guard_fallback = true;
   /// Silhouette-edge velocity (extension): when a cluster's left or right image edge
   /// is hidden at either end of the displacement pair and the other edge is free at
