@@ -244,53 +244,43 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
         const double a = s.point_count, b = c.point_count;
         return std::abs(a - b) <= p_.max_count_change * std::max(a, b);
       };
-      int best = -1;
-      double best_err = 0;
       const bool after_maneuver = t - tr.t_maneuver < p_.d_t;
       // A new track's first pairs (early_velocity: t_maneuver is its birth) have their
       // own shortest window.
       const double min_window = p_.early_velocity && tr.t_maneuver == tr.born
                                     ? p_.early_velocity_min_window
                                     : p_.kf.maneuver_min_window;
-      for (int i = 0; i < tr.hist_size; ++i) {
-        const double age = t - tr.sample(i).t;
-        if (after_maneuver) {
-          // Within d_t of a manoeuvre: the oldest sample taken since it, at least
-          // min_window old (a d_t window would still span the manoeuvre).
-          if (tr.sample(i).t + 1e-9 < tr.t_maneuver || age < min_window) continue;
-          if (best < 0) best = i;  // samples are oldest first
-          continue;
+      // The sample closest to d_t ago, aged [min_age, 2 d_t]; within d_t of a manoeuvre
+      // the oldest sample taken since it, at least min_window old (a d_t window would
+      // still span the manoeuvre). With sizes_agree, only samples the count guard
+      // passes. -1: none.
+      const auto pick = [&](double min_age, bool sizes_agree) {
+        int sel = -1;
+        double sel_err = 0;
+        for (int i = 0; i < tr.hist_size; ++i) {
+          const TrackSample& s = tr.sample(i);
+          const double age = t - s.t;
+          if (after_maneuver ? (s.t + 1e-9 < tr.t_maneuver || age < min_window)
+                             : (age < min_age || age > 2.0 * p_.d_t))
+            continue;
+          if (sizes_agree && !count_ok(s)) continue;
+          const double err = after_maneuver ? -age : std::abs(age - p_.d_t);  // samples are oldest first
+          if (sel < 0 || err < sel_err) {
+            sel = i;
+            sel_err = err;
+          }
         }
-        if (age < 0.75 * p_.d_t || age > 2.0 * p_.d_t) continue;
-        const double err = std::abs(age - p_.d_t);
-        if (best < 0 || err < best_err) {
-          best = i;
-          best_err = err;
-        }
-      }
+        return sel;
+      };
+      int best = pick(0.75 * p_.d_t, false);
       // count_guard_fallback: a dynamic track's pair that the count guard would void
       // is taken from the sample nearest d_t ago (at least d_t / 2 old; after a
       // manoeuvre the oldest since it) whose count passes: the cluster's size changed
       // after the older sample (a limb split off, more of it came out from behind an
       // occluder), not since the nearer one.
       if (p_.count_guard_fallback && tr.cls == ObstacleClass::kDynamic && best >= 0 &&
-          !count_ok(tr.sample(best))) {
-        int alt = -1;
-        double alt_err = 0;
-        for (int i = 0; i < tr.hist_size; ++i) {
-          const TrackSample& s = tr.sample(i);
-          const double age = t - s.t;
-          if (age < (after_maneuver ? min_window : 0.5 * p_.d_t) || age > 2.0 * p_.d_t ||
-              (after_maneuver && s.t + 1e-9 < tr.t_maneuver) || !count_ok(s))
-            continue;
-          const double err = after_maneuver ? -age : std::abs(age - p_.d_t);
-          if (alt < 0 || err < alt_err) {
-            alt = i;
-            alt_err = err;
-          }
-        }
-        if (alt >= 0) best = alt;
-      }
+          !count_ok(tr.sample(best)))
+        if (const int alt = pick(0.5 * p_.d_t, true); alt >= 0) best = alt;
       // edge_velocity: an edge hidden at either end and the other free at both.
       // occlusion_velocity: a pair the count guard rejects is used when an occluder
       // (or the border) hides one edge and the other is free: the count changed as the
