@@ -9,6 +9,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
+# Debug information compressed (zlib) in objects and binaries: the build tree 2.1 -> 0.86 GB,
+# the same for gdb. A CI machine whose disk was nearly full failed the package test (cpack
+# copies every binary before stripping it) on "No space left on device".
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options($<$<CONFIG:Debug,RelWithDebInfo>:-gz>)
+  add_link_options($<$<CONFIG:Debug,RelWithDebInfo>:-gz>)
+endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 

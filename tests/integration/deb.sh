@@ -13,6 +13,8 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 if ! cpack --config "$build/CPackConfig.cmake" -B "$tmp/pkg" > "$tmp/cpack.log" 2>&1; then
   cat "$tmp/cpack.log"
+  # cpack copies every binary before stripping it: a few hundred MB in $TMPDIR.
+  df -h "$tmp" | sed 's/^/disk: /'
   echo "FAIL: cpack"
   exit 1
 fi
