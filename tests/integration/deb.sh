@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 if ! cpack --config "$build/CPackConfig.cmake" -B "$tmp/pkg" > "$tmp/cpack.log" 2>&1; then
   cat "$tmp/cpack.log"
-  # cpack copies every binary before stripping it: a few hundred MB in $TMPDIR.
+  # cpack copies every binary before stripping it: about 130 MB in $TMPDIR.
   df -h "$tmp" | sed 's/^/disk: /'
   echo "FAIL: cpack"
   exit 1
