@@ -28,10 +28,13 @@ the view; no escape within the planner's limits even from the state at first sig
 an escape until after the sight but not a frame past the planner's first report of it
 (the oracle reports at sight); an escape still open then.
 
---truth velocity|box|class|state (flights) makes the variant the same code with
-planner_sim_loop's diagnostic --truth-X: each reported obstacle given the true velocity
-of the nearest mover (box: and its position and box; class: and its class; state: all
-three), which splits the pipeline's collisions over the oracle's into velocity, position
+--truth velocity|box|position|extent|height|width|class|state (flights) makes the
+variant the same code with planner_sim_loop's diagnostic --truth-X: each reported
+obstacle given the true velocity of the nearest mover (box: and its position and box;
+position: its box moved horizontally with its position onto the true centroid; extent:
+the true box's horizontal extent about the reported position and the true bottom and
+top; height / width: one half of extent; class: and its class; state: velocity, box and
+class), which splits the pipeline's collisions over the oracle's into velocity, position
 and box, class and detection (components/planner/README.md).
 
 --set applies to the variant only, --base-set to both (COMPONENT.key=value, as
@@ -338,10 +341,11 @@ def main():
                     help="replay: crossing-20 seed groups of the moving camera, '/'-separated")
     ap.add_argument("--escape", action="store_true",
                     help="flights: --trace, and the collisions split by the escape check")
-    ap.add_argument("--truth", choices=["velocity", "box", "class", "state"],
+    ap.add_argument("--truth",
+                    choices=["velocity", "box", "position", "extent", "height", "width", "class", "state"],
                     help="flights: the variant is the baseline with planner_sim_loop's "
                          "diagnostic --truth-X (reported obstacles given their true velocity, "
-                         "+ position and box, + class, or all three)")
+                         "+ position and box, or a part of them, + class, or all three)")
     ap.add_argument("--keep", metavar="DIR", help="write every run's output line to DIR")
     ap.add_argument("--baseline", metavar="FILE",
                     help="flights: the baseline's lines from a kept base.txt / variant.txt (same "

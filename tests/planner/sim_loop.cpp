@@ -15,7 +15,10 @@
 // count of such entries never reported; seen_delay: the same to the first report of
 // any class; along_by_age / near_along_by_age: the along-track ratio of the report
 // nearest each mover in view, all / within 4 m of the vehicle, by the time since its
-// entry, in bins [0, 0.2, 0.4, 0.6, 1, 2, inf) s, as median/count/share under 0.5). Used to
+// entry, in bins [0, 0.2, 0.4, 0.6, 1, 2, inf) s, as median/count/share under 0.5;
+// box_*: the reported dynamic obstacles' boxes within 4 m of the vehicle against their
+// mover's true box, and on stderr a `collision_box` line per collision with the same
+// over the second before it). Used to
 // sweep parameters in seconds (oracle, 0.5 s a crossing-20 world) or minutes
 // (pipeline, 6.5 s); `dynavoid-run` remains the measurement of record.
 // t_pl is the measured step time and the solver has a wall-time limit, so runs of one
@@ -23,7 +26,8 @@
 // planner.solver.max_time_s=10 makes them repeat exactly.
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
-//                    [--pipeline [--truth-velocity | --truth-box | --truth-class | --truth-state]
+//                    [--pipeline [--truth-velocity | --truth-box | --truth-class | --truth-state |
+//                                 --truth-position | --truth-extent | --truth-height | --truth-width]
 //                     [--truth-union]
 //                     [--watch ID@T]] [--log FILE.csv]
 //
@@ -192,6 +196,15 @@ struct Options {
   // (--truth-box), the class (dynamic; --truth-class) or both (--truth-state): what is
   // left with both is detection (which movers are reported, when).
   bool truth_box = false, truth_class = false;
+  // Diagnostic (with --pipeline, as --truth-velocity and): the reported box moved
+  // with its position horizontally onto the true centroid, its shape kept
+  // (--truth-position); or the true box's horizontal extent about the reported
+  // position and its true bottom and top (--truth-extent). The two halves of
+  // --truth-box. (Moved in height too, a box cut by the view's top or bottom goes
+  // with its cut centre: 5.96 collisions a world, seeds 2001-2240.)
+  // --truth-height / --truth-width: only the true bottom and top, or only the true
+  // horizontal extent about the reported position, of --truth-extent.
+  bool truth_position = false, truth_height = false, truth_width = false;
   // Diagnostic (with --pipeline, alone or with the above): each reported mover's box
   // grown to cover the nearest mover's true box too (--truth-union), position and
   // velocity as estimated: a bound on what completing the boxes (cut by the view, their
@@ -269,6 +282,12 @@ int main(int argc, char** argv) {
       opt.truth_class = opt.truth_class || a != "--truth-box";
     } else if (a == "--truth-union") {
       opt.truth_union = true;
+    } else if (a == "--truth-position" || a == "--truth-extent" || a == "--truth-height" ||
+               a == "--truth-width") {
+      opt.truth_velocity = true;
+      opt.truth_position = opt.truth_position || a == "--truth-position";
+      opt.truth_height = opt.truth_height || a == "--truth-extent" || a == "--truth-height";
+      opt.truth_width = opt.truth_width || a == "--truth-extent" || a == "--truth-width";
     } else if (a == "--watch" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%d@%lf", &opt.watch_id, &opt.watch_t) != 2)
         return usage("--watch needs ID@T (a true mover's id, a sim time in s)");
@@ -379,6 +398,20 @@ int main(int argc, char** argv) {
   // --pipeline: reported dynamic velocities against the truth (along-track ratios and
   // errors; also within 4 m of the vehicle) and the raw observations' ratios.
   std::vector<double> vel_ratios, vel_errs, near_ratios, near_errs, obs_ratios;
+  // --pipeline: the boxes of reported dynamic obstacles within 4 m of the vehicle
+  // against their mover's true box: the vehicle's distance to the reported box less
+  // that to the true box (positive: reported farther, the unsafe side), the reported
+  // position's error along the mover's way (negative: behind it) and along the line of
+  // sight (positive: beyond it), the share of the true box's horizontal area the
+  // reported box leaves out, the reported horizontal extent over the true one, and the
+  // reported top and bottom less the true ones (a top below the truth's: the unsafe side).
+  std::vector<double> box_gap, box_lead, box_los, box_missed, box_size, box_top, box_bottom;
+  struct BoxSample {
+    TimeS t;
+    std::uint32_t id;
+    double gap, lead, los, missed, dist, top, z;
+  };
+  std::vector<BoxSample> box_samples;  // the same, per frame, for the collisions' lead-up (stderr)
   // --pipeline: detection delay, from a mover's AABB entering the frustum (after 0.7 s
   // out of it) to the first report within 0.5 m of it that is dynamic or moving.
   struct Episode {
@@ -562,6 +595,27 @@ int main(int argc, char** argv) {
             if ((g->centroid - simulator.true_state().p).head<2>().norm() < 4.0) {
               near_ratios.push_back(vel_ratios.back());
               near_errs.push_back(err);
+              const Eigen::Vector3d p = simulator.true_state().p;
+              auto box_dist = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+                return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+              };
+              box_gap.push_back(box_dist(o.aabb_min, o.aabb_max) - box_dist(g->aabb_min, g->aabb_max));
+              const Eigen::Vector2d way = g->velocity.head<2>().normalized();
+              const Eigen::Vector2d los = (g->centroid - p).head<2>().normalized();
+              const Eigen::Vector2d e = (o.position - g->centroid).head<2>();
+              box_lead.push_back(e.dot(way));
+              box_los.push_back(e.dot(los));
+              const Eigen::Vector2d ilo = o.aabb_min.head<2>().cwiseMax(g->aabb_min.head<2>());
+              const Eigen::Vector2d ihi = o.aabb_max.head<2>().cwiseMin(g->aabb_max.head<2>());
+              const Eigen::Vector2d text = (g->aabb_max - g->aabb_min).head<2>();
+              const double inter = (ihi - ilo).cwiseMax(0.0).prod();
+              box_missed.push_back(1.0 - inter / std::max(1e-9, text.prod()));
+              box_size.push_back((o.aabb_max - o.aabb_min).head<2>().norm() / std::max(1e-9, text.norm()));
+              box_top.push_back(o.aabb_max.z() - g->aabb_max.z());
+              box_bottom.push_back(o.aabb_min.z() - g->aabb_min.z());
+              box_samples.push_back({now, g->id, box_gap.back(), box_lead.back(), box_los.back(),
+                                     box_missed.back(), box_dist(g->aabb_min, g->aabb_max), box_top.back(),
+                                     p.z() - g->aabb_max.z()});
             }
           }
           for (const auto& g : simulator.ground_truth().obstacles) {
@@ -633,6 +687,21 @@ int main(int argc, char** argv) {
               }
               if (!opt.truth_velocity) continue;
               o.velocity = best->velocity;
+              if (opt.truth_position) {  // horizontally (the height is the box's)
+                const Eigen::Vector3d shift(best->centroid.x() - o.position.x(),
+                                            best->centroid.y() - o.position.y(), 0.0);
+                o.position += shift;
+                o.aabb_min += shift;
+                o.aabb_max += shift;
+              }
+              if (opt.truth_width) {  // the true horizontal extent about the reported position
+                o.aabb_min.head<2>() = o.position.head<2>() + (best->aabb_min - best->centroid).head<2>();
+                o.aabb_max.head<2>() = o.position.head<2>() + (best->aabb_max - best->centroid).head<2>();
+              }
+              if (opt.truth_height) {  // the true bottom and top
+                o.aabb_min.z() = best->aabb_min.z();
+                o.aabb_max.z() = best->aabb_max.z();
+              }
               if (opt.truth_box) {
                 o.position = best->centroid;
                 o.aabb_min = best->aabb_min;
@@ -855,6 +924,34 @@ int main(int argc, char** argv) {
               median(obs_ratios), median(detect_delays), quantile(detect_delays, 0.9), detect_delays.size(),
               episodes_unreported, by_age(0).c_str(), by_age(kAgeBins).c_str(),
               median(seen_delays), quantile(seen_delays, 0.9));
+  // --pipeline: each collision with a mover, its reported boxes over the second before
+  // (stderr; n=0: none reported dynamic within 0.5 m while within 4 m of the vehicle).
+  for (const auto& c : simulator.collisions()) {
+    if (!opt.pipeline || c.obstacle_id == 0) continue;
+    std::vector<double> gap, lead, los, missed, top, z;
+    double last_t = -1, last_dist = -1;
+    for (const auto& b : box_samples)
+      if (b.id == c.obstacle_id && b.t <= c.t && b.t > c.t - 1.0) {
+        gap.push_back(b.gap), lead.push_back(b.lead), los.push_back(b.los), missed.push_back(b.missed);
+        top.push_back(b.top), z.push_back(b.z);
+        last_t = b.t, last_dist = b.dist;
+      }
+    std::fprintf(stderr,
+                 "collision_box t=%.2f id=%u n=%zu gap_mean=%.3f gap_max=%.3f lead_mean=%.3f los_mean=%.3f "
+                 "missed_mean=%.3f top_mean=%.3f z_over_top_last=%.2f last_before=%.2f last_dist=%.2f\n",
+                 c.t, c.obstacle_id, gap.size(), mean(gap),
+                 gap.empty() ? NAN : *std::max_element(gap.begin(), gap.end()), mean(lead), mean(los),
+                 mean(missed), mean(top), z.empty() ? NAN : z.back(), last_t < 0 ? NAN : c.t - last_t,
+                 last_dist);
+  }
+  if (opt.pipeline) {
+    std::printf(" box_n=%zu box_gap_p10=%.3f box_gap_p50=%.3f box_gap_p90=%.3f box_lead_p50=%.3f box_los_p50=%.3f "
+                "box_missed_mean=%.3f box_size_p50=%.3f box_top_p10=%.3f box_top_p50=%.3f box_bottom_p50=%.3f "
+                "box_bottom_p90=%.3f",
+                box_gap.size(), quantile(box_gap, 0.1), median(box_gap), quantile(box_gap, 0.9), median(box_lead),
+                median(box_los), mean(box_missed), median(box_size), quantile(box_top, 0.1), median(box_top),
+                median(box_bottom), quantile(box_bottom, 0.9));
+  }
   // --trace: the collisions by the escape check: the crosser never in the view; in it,
   // but no escape even from the state at first sight; an escape until some time after
   // the sight but not by the planner's first report of it (the oracle's is at sight);
