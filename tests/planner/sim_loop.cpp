@@ -200,8 +200,9 @@ struct Options {
   // with its position horizontally onto the true centroid, its shape kept
   // (--truth-position); or the true box's horizontal extent about the reported
   // position and its true bottom and top (--truth-extent). The two halves of
-  // --truth-box. (Moved in height too, a box cut by the view's top or bottom goes
-  // with its cut centre: 5.96 collisions a world, seeds 2001-2240.)
+  // --truth-box. (Moved in height too it flew 5.96 collisions a world, seeds
+  // 2001-2240: as we read it, a box cut by the view's top or bottom went with its cut
+  // centre.)
   // --truth-height / --truth-width: only the true bottom and top, or only the true
   // horizontal extent about the reported position, of --truth-extent.
   bool truth_position = false, truth_height = false, truth_width = false;
@@ -405,13 +406,14 @@ int main(int argc, char** argv) {
   // sight (positive: beyond it), the share of the true box's horizontal area the
   // reported box leaves out, the reported horizontal extent over the true one, and the
   // reported top and bottom less the true ones (a top below the truth's: the unsafe side).
-  std::vector<double> box_gap, box_lead, box_los, box_missed, box_size, box_top, box_bottom;
+  // Per frame and report, with the true box's distance and the vehicle's height over
+  // the mover's top (the collisions' lead-up, stderr).
   struct BoxSample {
     TimeS t;
     std::uint32_t id;
-    double gap, lead, los, missed, dist, top, z;
+    double gap, lead, los, missed, size, top, bottom, dist, z;
   };
-  std::vector<BoxSample> box_samples;  // the same, per frame, for the collisions' lead-up (stderr)
+  std::vector<BoxSample> box_samples;
   // --pipeline: detection delay, from a mover's AABB entering the frustum (after 0.7 s
   // out of it) to the first report within 0.5 m of it that is dynamic or moving.
   struct Episode {
@@ -599,22 +601,18 @@ int main(int argc, char** argv) {
               auto box_dist = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
                 return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
               };
-              box_gap.push_back(box_dist(o.aabb_min, o.aabb_max) - box_dist(g->aabb_min, g->aabb_max));
+              const double dist = box_dist(g->aabb_min, g->aabb_max);
               const Eigen::Vector2d way = g->velocity.head<2>().normalized();
               const Eigen::Vector2d los = (g->centroid - p).head<2>().normalized();
               const Eigen::Vector2d e = (o.position - g->centroid).head<2>();
-              box_lead.push_back(e.dot(way));
-              box_los.push_back(e.dot(los));
               const Eigen::Vector2d ilo = o.aabb_min.head<2>().cwiseMax(g->aabb_min.head<2>());
               const Eigen::Vector2d ihi = o.aabb_max.head<2>().cwiseMin(g->aabb_max.head<2>());
               const Eigen::Vector2d text = (g->aabb_max - g->aabb_min).head<2>();
               const double inter = (ihi - ilo).cwiseMax(0.0).prod();
-              box_missed.push_back(1.0 - inter / std::max(1e-9, text.prod()));
-              box_size.push_back((o.aabb_max - o.aabb_min).head<2>().norm() / std::max(1e-9, text.norm()));
-              box_top.push_back(o.aabb_max.z() - g->aabb_max.z());
-              box_bottom.push_back(o.aabb_min.z() - g->aabb_min.z());
-              box_samples.push_back({now, g->id, box_gap.back(), box_lead.back(), box_los.back(),
-                                     box_missed.back(), box_dist(g->aabb_min, g->aabb_max), box_top.back(),
+              box_samples.push_back({now, g->id, box_dist(o.aabb_min, o.aabb_max) - dist, e.dot(way),
+                                     e.dot(los), 1.0 - inter / std::max(1e-9, text.prod()),
+                                     (o.aabb_max - o.aabb_min).head<2>().norm() / std::max(1e-9, text.norm()),
+                                     o.aabb_max.z() - g->aabb_max.z(), o.aabb_min.z() - g->aabb_min.z(), dist,
                                      p.z() - g->aabb_max.z()});
             }
           }
@@ -945,11 +943,21 @@ int main(int argc, char** argv) {
                  last_dist);
   }
   if (opt.pipeline) {
+    auto field = [&](double BoxSample::*m) {
+      std::vector<double> v;
+      v.reserve(box_samples.size());
+      for (const auto& b : box_samples) v.push_back(b.*m);
+      return v;
+    };
+    const auto box_gap = field(&BoxSample::gap), box_top = field(&BoxSample::top);
+    const auto box_bottom = field(&BoxSample::bottom);
     std::printf(" box_n=%zu box_gap_p10=%.3f box_gap_p50=%.3f box_gap_p90=%.3f box_lead_p50=%.3f box_los_p50=%.3f "
                 "box_missed_mean=%.3f box_size_p50=%.3f box_top_p10=%.3f box_top_p50=%.3f box_bottom_p50=%.3f "
                 "box_bottom_p90=%.3f",
-                box_gap.size(), quantile(box_gap, 0.1), median(box_gap), quantile(box_gap, 0.9), median(box_lead),
-                median(box_los), mean(box_missed), median(box_size), quantile(box_top, 0.1), median(box_top),
+                box_gap.size(), quantile(box_gap, 0.1), median(box_gap), quantile(box_gap, 0.9),
+                median(field(&BoxSample::lead)),
+                median(field(&BoxSample::los)), mean(field(&BoxSample::missed)), median(field(&BoxSample::size)),
+                quantile(box_top, 0.1), median(box_top),
                 median(box_bottom), quantile(box_bottom, 0.9));
   }
   // --trace: the collisions by the escape check: the crosser never in the view; in it,
