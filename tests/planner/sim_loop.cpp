@@ -453,6 +453,7 @@ int main(int argc, char** argv) {
   std::size_t last_collisions = 0;
   double t_first = -1, max_speed = 0;
   std::uint64_t steps = 0, unsafe = 0, no_safe = 0, fallbacks = 0;
+  std::uint64_t escaping = 0, avoiding = 0;  // steps by status (the summary's steps_escaping, steps_avoiding)
   planner::PlanResult last_plan;
   double track_sum = 0, track_v_sum = 0, track_max = 0;
   long track_n = 0;
@@ -486,6 +487,9 @@ int main(int argc, char** argv) {
       ++steps;
       unsafe += step->result.safe ? 0 : 1;
       no_safe += step->result.status == planner::PlanStatus::kNoSafeVelocity;
+      escaping += step->result.status == planner::PlanStatus::kEscaping;
+      avoiding += step->result.status == planner::PlanStatus::kAvoiding ||
+                  step->result.status == planner::PlanStatus::kDroppedObstacles;
       fallbacks += step->result.fallback_used;
       last_plan = step->result;
       if (opt.trace) step_history.emplace_back(now, step->result.status, step->result.evaded);
@@ -910,7 +914,8 @@ int main(int argc, char** argv) {
               "fallbacks=%llu track_err_mean=%.3f track_err_max=%.3f track_verr_mean=%.3f rate_gated=%.3f "
               "pipeline=%d clouds_used=%ld clouds_dropped=%ld vel_along_ratio=%.3f vel_err=%.3f vel_err_p50=%.3f near_along_ratio=%.3f near_along_ratio_p50=%.3f near_vel_err_p50=%.3f obs_along_ratio_p50=%.3f "
               "detect_delay_p50=%.3f detect_delay_p90=%.3f detected=%zu undetected=%ld "
-              "along_by_age=%s near_along_by_age=%s seen_delay_p50=%.3f seen_delay_p90=%.3f",
+              "along_by_age=%s near_along_by_age=%s seen_delay_p50=%.3f seen_delay_p90=%.3f "
+              "steps_escaping=%llu steps_avoiding=%llu",
               scenario.name.c_str(), completed ? 1 : 0, simulator.now(), simulator.collisions().size(),
               simulator.min_clearance(), judged, n_wp, fs.a_mean.value_or(NAN), fs.v_mean.value_or(NAN),
               fs.l_traj_m.value_or(NAN), max_speed, static_cast<unsigned long long>(steps),
@@ -921,7 +926,8 @@ int main(int argc, char** argv) {
               median(vel_errs), mean(near_ratios), median(near_ratios), median(near_errs),
               median(obs_ratios), median(detect_delays), quantile(detect_delays, 0.9), detect_delays.size(),
               episodes_unreported, by_age(0).c_str(), by_age(kAgeBins).c_str(),
-              median(seen_delays), quantile(seen_delays, 0.9));
+              median(seen_delays), quantile(seen_delays, 0.9), static_cast<unsigned long long>(escaping),
+              static_cast<unsigned long long>(avoiding));
   // --pipeline: each collision with a mover, its reported boxes over the second before
   // (stderr; n=0: none reported dynamic within 0.5 m while within 4 m of the vehicle).
   for (const auto& c : simulator.collisions()) {
@@ -952,13 +958,13 @@ int main(int argc, char** argv) {
     const auto box_gap = field(&BoxSample::gap), box_top = field(&BoxSample::top);
     const auto box_bottom = field(&BoxSample::bottom);
     std::printf(" box_n=%zu box_gap_p10=%.3f box_gap_p50=%.3f box_gap_p90=%.3f box_lead_p50=%.3f box_los_p50=%.3f "
-                "box_missed_mean=%.3f box_size_p50=%.3f box_top_p10=%.3f box_top_p50=%.3f box_bottom_p50=%.3f "
-                "box_bottom_p90=%.3f",
+                "box_missed_mean=%.3f box_size_p50=%.3f box_top_p10=%.3f box_top_p50=%.3f box_top_p90=%.3f "
+                "box_bottom_p10=%.3f box_bottom_p50=%.3f box_bottom_p90=%.3f",
                 box_gap.size(), quantile(box_gap, 0.1), median(box_gap), quantile(box_gap, 0.9),
                 median(field(&BoxSample::lead)),
                 median(field(&BoxSample::los)), mean(field(&BoxSample::missed)), median(field(&BoxSample::size)),
-                quantile(box_top, 0.1), median(box_top),
-                median(box_bottom), quantile(box_bottom, 0.9));
+                quantile(box_top, 0.1), median(box_top), quantile(box_top, 0.9),
+                quantile(box_bottom, 0.1), median(box_bottom), quantile(box_bottom, 0.9));
   }
   // --trace: the collisions by the escape check: the crosser never in the view; in it,
   // but no escape even from the state at first sight; an escape until some time after
