@@ -428,44 +428,6 @@ TEST(PerceptionEdgeVelocity, AnObstacleEnteringAtTheImageBorderMovesWithItsFreeE
   EXPECT_NEAR(v_edge.x(), 0.0, 0.1);
 }
 
-TEST(PerceptionEdgeVelocity, BorderMinWidthWidensABodySeenAtTheBorderPastIt) {
-  // GIVEN the 1 m wide face 4 m ahead of the test above, still, with 0.09 m of it in
-  // view at the left border (y 3.60-3.69; the camera looks along +x, its left is +y),
-  // and the same face fully in view (y -0.5 to 0.5)
-  auto box = [](double border_min_width, double yc) {
-    PerceptionParams p;
-    p.border_min_width = border_min_width;
-    p.size_hold_time = 0;  // the current cluster's box
-    Perception per(p);
-    const Pose cam = camera_pose({0, 0, 1});
-    std::vector<PointRGB> face, pts;
-    add_front_face(face, 4.0, yc, 1.0, 0.5, 0.3, 0.02, 200, 200, 40);
-    for (const auto& q : face)
-      if (q.y < 4.0 * 212.0 / 230.0) pts.push_back(q);
-    std::pair<Eigen::Vector3d, Eigen::Vector3d> b{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Constant(NAN)};
-    for (int k = 0; k < 3; ++k) {
-      const auto& out = per.process(cloud_at(k * kFrame, pts), cam, intrinsics());
-      if (out.obstacles.size() == 1) b = {out.obstacles[0].aabb_min, out.obstacles[0].aabb_max};
-    }
-    return b;
-  };
-  // WHEN it is reported with border_min_width 0 (off) and 0.5 m
-  const auto off = box(0.0, 4.1), on = box(0.5, 4.1), inside_off = box(0.0, 0.0), inside_on = box(0.5, 0.0);
-  // THEN off, the box is the sliver in view; on, it reaches 0.5 m across the view from
-  // its free (right) edge, past the border, at the same depth and height
-  EXPECT_NEAR(off.second.y(), 3.69, 0.03);
-  EXPECT_NEAR(on.first.y(), off.first.y(), 1e-9);
-  EXPECT_NEAR(on.second.y() - on.first.y(), 0.5, 0.04);
-  EXPECT_NEAR(on.first.x(), off.first.x(), 1e-9);
-  EXPECT_NEAR(on.second.x(), off.second.x(), 1e-9);
-  EXPECT_NEAR(on.first.z(), off.first.z(), 1e-9);
-  EXPECT_NEAR(on.second.z(), off.second.z(), 1e-9);
-  // ... and a body wholly in view keeps its box
-  EXPECT_NEAR(inside_on.first.y(), inside_off.first.y(), 1e-9);
-  EXPECT_NEAR(inside_on.second.y(), inside_off.second.y(), 1e-9);
-  EXPECT_NEAR(inside_off.second.y() - inside_off.first.y(), 1.0, 0.03);
-}
-
 TEST(PerceptionEdgeVelocity, BorderDepthNoiseKeepsTheDepthOfAnEnteringBodyOutOfItsVelocity) {
   // GIVEN the face entering from the left border of the test above, rounded (its
   // depth grows by 2 (dy^2 + dz^2) away from its centre: 0.5 m at its sides), so

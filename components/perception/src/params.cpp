@@ -85,7 +85,6 @@ Validation PerceptionParams::validate() const {
       require_non_negative("merge_split_min_separation", merge_split_min_separation),
       require_range("merge_split_iterations", merge_split_iterations, 0, 100),
       require_non_negative("edge_occluder_margin", edge_occluder_margin),
-      require_range("border_min_width", border_min_width, 0.0, 5.0),
       require_non_negative("count_guard_max_camera_speed", count_guard_max_camera_speed),
       require_non_negative("count_guard_max_camera_rate", count_guard_max_camera_rate),
       require_range("coast_clear_misses", coast_clear_misses, 0, 1e6),
@@ -178,7 +177,6 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("track_point_view_correction", p.track_point_view_correction);
   r.get("edge_occluders", p.edge_occluders);
   r.get("edge_occluder_margin", p.edge_occluder_margin);
-  r.get("border_min_width", p.border_min_width);
   r.get("occlusion_velocity", p.occlusion_velocity);
   r.get("occlusion_velocity_noise", p.occlusion_velocity_noise);
   r.get("max_observed_speed", p.max_observed_speed);

@@ -25,7 +25,6 @@ inline double ms_since(Clock::time_point& t0) {
 void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthImage& depth,
                        int cell_px, float margin, bool occluders, bool scan) {
   c.edge_hidden = {false, false};
-  c.edge_at_border = {false, false};
   c.edge_occluded = {false, false};
   if (!(c.u_hi >= c.u_lo) || !c.has_track_point) return;
   const float cell = static_cast<float>(cell_px);
@@ -38,7 +37,7 @@ void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthIm
   for (int e = 0; e < 2; ++e) {
     const float u = u_edge[e];
     if (e == 0 ? u < cell : u > w - cell) {
-      c.edge_hidden[e] = c.edge_at_border[e] = true;
+      c.edge_hidden[e] = true;
       continue;
     }
     if (!scan) continue;
@@ -51,24 +50,6 @@ void mark_hidden_edges(ClusterObservation& c, const Intrinsics& k, const DepthIm
     c.edge_occluded[e] = hidden;
     c.edge_hidden[e] = occluders && hidden;
   }
-}
-
-// border_min_width: a cluster with an edge at the image border is widened past it,
-// away from the view along the camera's horizontal image axis (`right`, E, the optical
-// x), until its edges are `min_width` apart across the view; its box grows to hold the
-// widened edge (horizontally; the height is the cluster's). With both edges at the
-// border, nothing: the body fills the view across.
-void widen_at_border(ClusterObservation& c, const Eigen::Vector3d& right, double min_width) {
-  if (c.edge_at_border[0] == c.edge_at_border[1]) return;
-  const Eigen::Vector3d across = Eigen::Vector3d(right.x(), right.y(), 0.0).normalized();
-  if (!across.allFinite()) return;
-  const double seen = (c.edge[1] - c.edge[0]).dot(across);  // left to right, m
-  const double more = min_width - std::max(0.0, seen);
-  if (!(more > 0)) return;
-  const int e = c.edge_at_border[0] ? 0 : 1;
-  const Eigen::Vector3d q = c.edge[e] + (e == 0 ? -more : more) * across;
-  c.aabb_min.head<2>() = c.aabb_min.head<2>().cwiseMin(q.head<2>());
-  c.aabb_max.head<2>() = c.aabb_max.head<2>().cwiseMax(q.head<2>());
 }
 
 const PerceptionParams& checked(const PerceptionParams& p) {
@@ -279,8 +260,6 @@ const ObstacleSet& Perception::process(const Cloud& world_cloud, const Pose& cam
       mark_hidden_edges(clusters_[c], intr, depth_, p_.static_map.depth_cell_px,
                         static_cast<float>(p_.edge_occluder_margin), p_.edge_occluders,
                         p_.edge_occluders || p_.occlusion_velocity);
-    if (p_.edge_velocity && p_.border_min_width > 0)
-      widen_at_border(clusters_[c], camera_pose.rotation().col(0), p_.border_min_width);
     if (map_on && map_.size() > 0) {
       // Static-map prior: sample up to 64 points; touching refreshes the voxels.
       const std::size_t stride = std::max<std::size_t>(1, n / 64);

@@ -63,8 +63,6 @@ struct ClusterObservation {
   /// set by Perception from its depth image.
   std::array<Eigen::Vector3d, 2> edge{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, 2> edge_hidden{false, false};
-  /// edge_at_border[s]: that edge lies at the image border (within one depth cell).
-  std::array<bool, 2> edge_at_border{false, false};
   /// edge_occluded[s]: a surface nearer than the cluster by edge_occluder_margin lies
   /// just beyond that edge (whether or not edge_occluders counts it as hidden).
   std::array<bool, 2> edge_occluded{false, false};

@@ -318,13 +318,6 @@ struct PerceptionParams {
   /// which slides round a body as the view turns (extension). false: the track point.
   bool track_point_view_correction = true;
   bool edge_velocity = true;
-  /// m. A cluster whose left or right image edge lies at the image border (within one
-  /// depth cell) is the part of a body in view: its box is widened past that edge,
-  /// away from the view along the camera's horizontal image axis, until it is this
-  /// wide across the view (extension; with edge_velocity, which finds the edges). Near
-  /// the vehicle a crosser coming in from the side is first a sliver at the border.
-  /// The features and the position are the cluster's own. 0: off.
-  double border_min_width = 0.0;
   bool edge_occluders = false;
   double edge_occluder_margin = 0.3;  ///< m, "nearer surface": this much in front of the cluster
   /// With edge_velocity: a displacement pair the count guard (max_count_change)
