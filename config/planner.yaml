@@ -18,7 +18,7 @@ obstacles_timeout_s: 0.5    # s, now - obstacles stamp beyond this: stale, brake
 state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, brake to hover
 goal_tolerance: 0.3         # m, goal reached (hover) within this distance
 approach_decel: 3.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
-escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside
+escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside (1.5: 0.362 collisions a world against 0.321, +0.042 +- 0.045, seeds 2001-2240)
 escape_faces: 4              # an escape may leave by any of the 4 nearest faces no deeper than 2x the least + 0.1 m (1: least penetration only); 4 halved the unfinished crossing-20 runs (16 -> 8 of 40)
 z_min: 0.6                  # m, altitude band: proposals whose transition (eq. 16-17) or horizon goes below are rejected
 z_max: 1.0e9                # m, ... above (extension; no ceiling by default: 3.0 gave more collisions in crossing-20)
@@ -61,7 +61,8 @@ look_min_blind_s: 1.0       # s, blind turns shorter than this are no turnaround
 yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (extension); 0: camera along v_des. crossing-20 oracle (planner_sim_loop, seeds 221-340): 0.54 collisions a world against 1.39 without
 yaw_scan_period_s: 1.2      # s, one sweep left, right and back (4 x 20 deg / 1.2 s = 1.16 rad/s: the bridge limits the yaw rate to 1.2 rad/s)
 unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static
-dynamic_margin_m: 0.15       # m, boxes of dynamic obstacles with a covariance (perceived, not the oracle's) widened horizontally by this on top of r_safe (extension); 0: off. crossing-20 pipeline loop (planner_sim_loop --pipeline), seeds 181-220: 1.77 -> 1.27 collisions a world (-0.50 +- 0.31)
+dynamic_margin_m: 0.15       # m, boxes of dynamic obstacles with a covariance (perceived, not the oracle's) widened horizontally by this on top of r_safe (extension); 0: off. crossing-20 pipeline loop (planner_sim_loop --pipeline), seeds 181-220: 1.77 -> 1.27 collisions a world (-0.50 +- 0.31);
+                             # seeds 2001-2240 (scripts/compare.py flights): 0.05 0.425, 0.3 0.438, against 0.321
 velocity_margin_sigmas: 2.0  # a perceived mover's velocity is taken as known to within a horizontal disc of this many s.d. of its filter's
                             # horizontal velocity; its forbidden pyramid is widened by that disc (each side plane moved out by the radius)
                             # (extension); 0: off (the paper). crossing-20 pipeline (scripts/compare.py flights), paired: seeds 501-620
