@@ -63,7 +63,7 @@ yaw_scan_period_s: 1.2      # s, one sweep left, right and back (4 x 20 deg / 1.
 unknown_with_velocity_dynamic: true  # an unknown obstacle with a velocity (a mover perception has not confirmed yet) is dynamic (extension); false: static
 dynamic_margin_m: 0.15       # m, boxes of dynamic obstacles with a covariance (perceived, not the oracle's) widened horizontally by this on top of r_safe (extension); 0: off. crossing-20 pipeline loop (planner_sim_loop --pipeline), seeds 181-220: 1.77 -> 1.27 collisions a world (-0.50 +- 0.31);
                              # seeds 2001-2240 (scripts/compare.py flights): 0.05 0.425, 0.3 0.438, against 0.321
-velocity_margin_sigmas: 2.0  # a perceived mover's velocity is taken as known to within a horizontal disc of this many s.d. of its filter's
+velocity_margin_sigmas: 2.0  # (3: 0.317 collisions a world against 0.321, -0.004 +- 0.050, v_mean -0.07 m/s, seeds 2001-2240) a perceived mover's velocity is taken as known to within a horizontal disc of this many s.d. of its filter's
                             # horizontal velocity; its forbidden pyramid is widened by that disc (each side plane moved out by the radius)
                             # (extension); 0: off (the paper). crossing-20 pipeline (scripts/compare.py flights), paired: seeds 501-620
                             # 1.175 -> 0.925 collisions a world (-0.25 +- 0.15), held out 141-260 1.192 -> 0.958 (-0.23 +- 0.15), v_mean
