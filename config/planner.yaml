@@ -13,6 +13,7 @@ t_ct: 0.01                  # s, controller delay of eq. 9 (Table 2)
 t_pl_fixed_s: -1.0          # s, t_pl of eq. 9; < 0: the planner's measured previous step time
 max_lag_iterations: 5       # Algorithm 2 lines 13-16, lag compensation iterations
 collision_horizon_s: 3.0    # s, a pyramid counts only if the relative ray reaches the box within this
+                            # (4 flew 0.412 collisions a world against 0.321, seeds 2001-2240, pipeline)
 obstacle_range_m: 8.0       # m, obstacles whose box is farther than this are ignored
 obstacles_timeout_s: 0.5    # s, now - obstacles stamp beyond this: stale, brake to hover
 state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, brake to hover

@@ -27,7 +27,8 @@
 //
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
 //                    [--pipeline [--truth-velocity | --truth-box | --truth-class | --truth-state |
-//                                 --truth-position | --truth-extent | --truth-height | --truth-width]
+//                                 --truth-position | --truth-extent | --truth-height | --truth-width |
+//                                 --truth-height-unknown]
 //                     [--truth-union]
 //                     [--watch ID@T]] [--log FILE.csv]
 //
@@ -50,6 +51,8 @@
 // --truth-state (diagnostic, with --pipeline): the position, box and class (dynamic) too,
 // so that what is left is which movers are reported and when; --truth-box only the
 // position and box besides the velocity, --truth-class only the class.
+// --truth-height-unknown (diagnostic, with --pipeline): as --truth-velocity, and the
+// true bottom and top for the reports of class unknown only (new tracks).
 // --truth-union (diagnostic, with --pipeline, alone or with the above): each reported
 // mover's box grown to cover its true box too, the position and velocity as estimated.
 // --watch ID@T (diagnostic, with --pipeline): prints, every frame of the 1.5 s before sim
@@ -206,6 +209,8 @@ struct Options {
   // --truth-height / --truth-width: only the true bottom and top, or only the true
   // horizontal extent about the reported position, of --truth-extent.
   bool truth_position = false, truth_height = false, truth_width = false;
+  // --truth-height-unknown: the true bottom and top for the unknown-class reports only.
+  bool truth_height_unknown = false;
   // Diagnostic (with --pipeline, alone or with the above): each reported mover's box
   // grown to cover the nearest mover's true box too (--truth-union), position and
   // velocity as estimated: a bound on what completing the boxes (cut by the view, their
@@ -281,6 +286,9 @@ int main(int argc, char** argv) {
       opt.truth_velocity = true;
       opt.truth_box = opt.truth_box || a != "--truth-class";
       opt.truth_class = opt.truth_class || a != "--truth-box";
+    } else if (a == "--truth-height-unknown") {
+      opt.truth_velocity = true;
+      opt.truth_height_unknown = true;
     } else if (a == "--truth-union") {
       opt.truth_union = true;
     } else if (a == "--truth-position" || a == "--truth-extent" || a == "--truth-height" ||
@@ -414,6 +422,16 @@ int main(int argc, char** argv) {
     double gap, lead, los, missed, size, top, bottom, dist, z;
   };
   std::vector<BoxSample> box_samples;
+  // --pipeline: the same for the reports within 0.5 m of a mover within 4 m of the
+  // vehicle that are not dynamic (unknown: a new track; static: a mover classed
+  // static), with their class; and per frame and mover within 4 m in view, which class
+  // the nearest report within 0.5 m has (none, unknown, static, dynamic).
+  struct OtherBox {
+    int cls;
+    double gap, top, bottom;
+  };
+  std::vector<OtherBox> other_boxes;
+  std::array<long, 4> near_class{};  // none, unknown, static, dynamic
   // --pipeline: detection delay, from a mover's AABB entering the frustum (after 0.7 s
   // out of it) to the first report within 0.5 m of it that is dynamic or moving.
   struct Episode {
@@ -591,7 +609,19 @@ int main(int argc, char** argv) {
             return v.head<2>().dot(vt) / vt.squaredNorm();
           };
           for (const auto& o : set.obstacles) {  // reported dynamic obstacles
-            if (o.cls != ObstacleClass::kDynamic) continue;
+            if (o.cls != ObstacleClass::kDynamic) {
+              if (o.from_static_map) continue;
+              const sim::ObstacleTruth* g = mover_near(o.position);
+              const Eigen::Vector3d p = simulator.true_state().p;
+              if (!g || (g->centroid - p).head<2>().norm() >= 4.0) continue;
+              auto box_dist = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+                return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+              };
+              other_boxes.push_back({o.cls == ObstacleClass::kStatic ? 2 : 1,
+                                     box_dist(o.aabb_min, o.aabb_max) - box_dist(g->aabb_min, g->aabb_max),
+                                     o.aabb_max.z() - g->aabb_max.z(), o.aabb_min.z() - g->aabb_min.z()});
+              continue;
+            }
             const sim::ObstacleTruth* g = mover_near(o.position);
             if (!g) continue;
             const double err = (o.velocity - g->velocity).head<2>().norm();
@@ -619,6 +649,20 @@ int main(int argc, char** argv) {
                                      o.aabb_max.z() - g->aabb_max.z(), o.aabb_min.z() - g->aabb_min.z(), dist,
                                      p.z() - g->aabb_max.z()});
             }
+          }
+          for (const auto& g : simulator.ground_truth().obstacles) {  // nearest report's class
+            if (!g.dynamic || !g.in_fov || g.velocity.head<2>().norm() < 0.5) continue;
+            if ((g.centroid - simulator.true_state().p).head<2>().norm() >= 4.0) continue;
+            const Obstacle* best = nullptr;
+            double bd = 0.5;
+            for (const auto& o : set.obstacles) {
+              const double d = (o.position - g.centroid).head<2>().norm();
+              if (!o.from_static_map && d < bd) bd = d, best = &o;
+            }
+            ++near_class[!best                                   ? 0
+                         : best->cls == ObstacleClass::kDynamic ? 3
+                         : best->cls == ObstacleClass::kStatic  ? 2
+                                                                : 1];
           }
           for (const auto& g : simulator.ground_truth().obstacles) {
             if (!g.dynamic) continue;
@@ -700,7 +744,8 @@ int main(int argc, char** argv) {
                 o.aabb_min.head<2>() = o.position.head<2>() + (best->aabb_min - best->centroid).head<2>();
                 o.aabb_max.head<2>() = o.position.head<2>() + (best->aabb_max - best->centroid).head<2>();
               }
-              if (opt.truth_height) {  // the true bottom and top
+              if (opt.truth_height || (opt.truth_height_unknown && o.cls == ObstacleClass::kUnknown)) {
+                // the true bottom and top
                 o.aabb_min.z() = best->aabb_min.z();
                 o.aabb_max.z() = best->aabb_max.z();
               }
@@ -965,6 +1010,19 @@ int main(int argc, char** argv) {
                 median(field(&BoxSample::los)), mean(field(&BoxSample::missed)), median(field(&BoxSample::size)),
                 quantile(box_top, 0.1), median(box_top), quantile(box_top, 0.9),
                 quantile(box_bottom, 0.1), median(box_bottom), quantile(box_bottom, 0.9));
+    // The non-dynamic reports near movers, by class (1 unknown, 2 static).
+    for (int cls : {1, 2}) {
+      std::vector<double> gap, top, bottom;
+      for (const auto& b : other_boxes)
+        if (b.cls == cls) gap.push_back(b.gap), top.push_back(b.top), bottom.push_back(b.bottom);
+      const char* k = cls == 1 ? "ubox" : "sbox";
+      std::printf(" %s_n=%zu %s_gap_p10=%.3f %s_gap_p50=%.3f %s_top_p10=%.3f %s_top_p50=%.3f %s_top_p90=%.3f "
+                  "%s_bottom_p10=%.3f %s_bottom_p50=%.3f %s_bottom_p90=%.3f",
+                  k, gap.size(), k, quantile(gap, 0.1), k, median(gap), k, quantile(top, 0.1), k, median(top), k,
+                  quantile(top, 0.9), k, quantile(bottom, 0.1), k, median(bottom), k, quantile(bottom, 0.9));
+    }
+    std::printf(" near_none=%ld near_unknown=%ld near_static=%ld near_dynamic=%ld", near_class[0], near_class[1],
+                near_class[2], near_class[3]);
   }
   // --trace: the collisions by the escape check: the crosser never in the view; in it,
   // but no escape even from the state at first sight; an escape until some time after
