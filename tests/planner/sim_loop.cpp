@@ -608,7 +608,7 @@ int main(int argc, char** argv) {
             const Eigen::Vector2d vt = g.velocity.head<2>();
             return v.head<2>().dot(vt) / vt.squaredNorm();
           };
-          for (const auto& o : set.obstacles) {  // reported dynamic obstacles
+          for (const auto& o : set.obstacles) {  // the reports near movers, by class
             if (o.cls != ObstacleClass::kDynamic) {
               if (o.from_static_map) continue;
               const sim::ObstacleTruth* g = mover_near(o.position);
