@@ -608,15 +608,15 @@ int main(int argc, char** argv) {
             const Eigen::Vector2d vt = g.velocity.head<2>();
             return v.head<2>().dot(vt) / vt.squaredNorm();
           };
+          const Eigen::Vector3d p = simulator.true_state().p;
+          auto box_dist = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+            return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+          };
           for (const auto& o : set.obstacles) {  // the reports near movers, by class
             if (o.cls != ObstacleClass::kDynamic) {
               if (o.from_static_map) continue;
               const sim::ObstacleTruth* g = mover_near(o.position);
-              const Eigen::Vector3d p = simulator.true_state().p;
               if (!g || (g->centroid - p).head<2>().norm() >= 4.0) continue;
-              auto box_dist = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-                return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
-              };
               other_boxes.push_back({o.cls == ObstacleClass::kStatic ? 2 : 1,
                                      box_dist(o.aabb_min, o.aabb_max) - box_dist(g->aabb_min, g->aabb_max),
                                      o.aabb_max.z() - g->aabb_max.z(), o.aabb_min.z() - g->aabb_min.z()});
@@ -628,13 +628,9 @@ int main(int argc, char** argv) {
             vel_ratios.push_back(along(o.velocity, *g));
             vel_errs.push_back(err);
             // Near the vehicle (within 4 m), where the planner acts on it.
-            if ((g->centroid - simulator.true_state().p).head<2>().norm() < 4.0) {
+            if ((g->centroid - p).head<2>().norm() < 4.0) {
               near_ratios.push_back(vel_ratios.back());
               near_errs.push_back(err);
-              const Eigen::Vector3d p = simulator.true_state().p;
-              auto box_dist = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-                return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
-              };
               const double dist = box_dist(g->aabb_min, g->aabb_max);
               const Eigen::Vector2d way = g->velocity.head<2>().normalized();
               const Eigen::Vector2d los = (g->centroid - p).head<2>().normalized();
@@ -649,20 +645,6 @@ int main(int argc, char** argv) {
                                      o.aabb_max.z() - g->aabb_max.z(), o.aabb_min.z() - g->aabb_min.z(), dist,
                                      p.z() - g->aabb_max.z()});
             }
-          }
-          for (const auto& g : simulator.ground_truth().obstacles) {  // nearest report's class
-            if (!g.dynamic || !g.in_fov || g.velocity.head<2>().norm() < 0.5) continue;
-            if ((g.centroid - simulator.true_state().p).head<2>().norm() >= 4.0) continue;
-            const Obstacle* best = nullptr;
-            double bd = 0.5;
-            for (const auto& o : set.obstacles) {
-              const double d = (o.position - g.centroid).head<2>().norm();
-              if (!o.from_static_map && d < bd) bd = d, best = &o;
-            }
-            ++near_class[!best                                   ? 0
-                         : best->cls == ObstacleClass::kDynamic ? 3
-                         : best->cls == ObstacleClass::kStatic  ? 2
-                                                                : 1];
           }
           for (const auto& g : simulator.ground_truth().obstacles) {
             if (!g.dynamic) continue;
@@ -700,14 +682,19 @@ int main(int argc, char** argv) {
               const double d = (o.position - g.centroid).head<2>().norm();
               if (!o.from_static_map && d < bd) bd = d, best = &o;
             }
+            const bool near_vehicle = (g.centroid - p).head<2>().norm() < 4.0;
+            if (near_vehicle)  // the nearest report's class
+              ++near_class[!best                                   ? 0
+                           : best->cls == ObstacleClass::kDynamic ? 3
+                           : best->cls == ObstacleClass::kStatic  ? 2
+                                                                  : 1];
             if (!best) continue;
             const double age = now - it->second.t_enter;
             std::size_t b = 0;
             while (b + 1 < kAgeBins && age >= kAgeEdges[b]) ++b;
             const double ratio = along(best->velocity, g);
             age_ratios[b].push_back(ratio);
-            if ((g.centroid - simulator.true_state().p).head<2>().norm() < 4.0)
-              age_ratios[kAgeBins + b].push_back(ratio);
+            if (near_vehicle) age_ratios[kAgeBins + b].push_back(ratio);
           }
           // The raw velocity observations (track-point displacement over d_t).
           for (const auto& tr : perc->tracker().tracks())
