@@ -28,13 +28,15 @@ the view; no escape within the planner's limits even from the state at first sig
 an escape until after the sight but not a frame past the planner's first report of it
 (the oracle reports at sight); an escape still open then.
 
---truth velocity|box|position|extent|height|width|class|state|height-unknown (flights)
-makes the variant the same code with planner_sim_loop's diagnostic --truth-X: each
-reported obstacle given the true velocity of the nearest mover (box: and its position
+--truth velocity|box|position|extent|height|width|class|state|height-unknown|height-alone|
+unknown (flights) makes the variant the same code with planner_sim_loop's diagnostic --truth-X:
+each reported obstacle given the true velocity of the nearest mover (box: and its position
 and box; position: its box moved horizontally with its position onto the true centroid;
 extent: the true box's horizontal extent about the reported position and the true bottom
 and top; height / width: one half of extent; height-unknown: the true bottom and top of
-the unknown-class reports only; class: and its class; state: velocity, box and class),
+the unknown-class reports only; height-alone: the true bottom and top, the velocity as
+estimated; unknown: the true velocity, bottom and top of the unknown-class reports
+only; class: and its class; state: velocity, box and class),
 which splits the pipeline's collisions over the oracle's into velocity, position and
 box, class and detection (components/planner/README.md).
 
@@ -344,7 +346,7 @@ def main():
                     help="flights: --trace, and the collisions split by the escape check")
     ap.add_argument("--truth",
                     choices=["velocity", "box", "position", "extent", "height", "width", "class", "state",
-                             "height-unknown"],
+                             "height-unknown", "height-alone", "unknown"],
                     help="flights: the variant is the baseline with planner_sim_loop's "
                          "diagnostic --truth-X (reported obstacles given their true velocity, "
                          "+ position and box, or a part of them, + class, or all three)")

@@ -1100,6 +1100,82 @@ TEST(PerceptionEstimator, AMovingCameraDoesNotContinueATrackOnAnotherMoverEnteri
               moving_same ? "continued" : "new track", v_same, still_other ? "continued" : "new track", v_still);
 }
 
+namespace {
+// A 1.8 m tall mover (z 0..1.8) at 2 m/s along +y from y = -1, dynamic by frame 29,
+// out of view after it; at frame `back` a cluster unlike it (another feature vector:
+// not re-identified) comes in at y_in with only its top 0.5 m (z 1.3..1.8) seen, and
+// stays there. With `beside` the mover stays in view, the sliver 0.4 m ahead of it. Returns the new track's reported bottom at `back` and 2.5 s later, and
+// the count of carried heights.
+struct Carried {
+  double bottom_first, bottom_late;
+  std::uint64_t carried;
+};
+Carried run_height_carry(double gate, int back, double y_in, bool beside = false, bool from_matched = false) {
+  PerceptionParams p;
+  p.height_carry_gate = gate;
+  p.height_carry_from_matched = from_matched;
+  p.s_c = 1000;  // the sliver stays a track (no drop to the map)
+  Tracker tracker(p);
+  const FeatureVector body{0.15, 0.02, 0.1, 0.01, 0.05, 0.8, 0.8, 0.2, 0.01, 0.01, 0.01};
+  const FeatureVector sliver{0.05, 0.01, 0.01, 0.003, 0.005, 0.2, 0.3, 0.9, 0.01, 0.01, 0.01};
+  const auto box = [](double y, double z_lo, double z_hi, const FeatureVector& f) {
+    ClusterObservation c = cluster_at(y, f, 200);
+    c.position.z() = c.track_point.z() = c.overlap_mean.z() = 0.5 * (z_lo + z_hi);
+    c.aabb_min = Eigen::Vector3d(3.9, y - 0.25, z_lo);
+    c.aabb_max = Eigen::Vector3d(4.1, y + 0.25, z_hi);
+    return c;
+  };
+  Carried r{NAN, NAN, 0};
+  const int last = back + 75;  // 2.5 s on
+  for (int k = 0; k <= last; ++k) {
+    const double t = k * kFrame, y = -1.0 + 2.0 * t;
+    std::vector<ClusterObservation> cs;
+    if (k < 30 || beside) cs.push_back(box(y, 0.0, 1.8, body));
+    if (k >= back) cs.push_back(box(beside ? y + 0.4 : y_in, 1.3, 1.8, sliver));
+    tracker.step(t, cs);
+    if (k != back && k != last) continue;
+    std::vector<Obstacle> out;
+    tracker.report(out);
+    for (const auto& o : out)
+      if (o.position.z() > 1.2 && o.point_count > 0)  // the sliver's (the mover's is at 0.9)
+        (k == back ? r.bottom_first : r.bottom_late) = o.aabb_min.z();
+  }
+  r.carried = tracker.counters().heights_carried;
+  return r;
+}
+}  // namespace
+
+TEST(PerceptionEstimator, ANewTrackOnALostMoversWayHoldsItsHeight) {
+  // GIVEN a mover that left the view, and a sliver (its top 0.5 m) of another
+  // feature vector coming in 0.7 m ahead of its prediction while it coasts (0.37 s
+  // after its last match): outside the matching gate d_m (0.9 m, the sliver's centre
+  // 0.65 m above the mover's), inside height_carry_gate (1 m, horizontal)
+  // THEN without height_carry_gate the new track's box is the sliver
+  const Carried off = run_height_carry(0.0, 40, -1.0 + 2.0 * 40 * kFrame + 0.7);
+  EXPECT_NEAR(off.bottom_first, 1.3, 1e-6);
+  EXPECT_EQ(off.carried, 0u);
+  // WITH it the new track holds the mover's bottom, for size_hold_time, then its own
+  const Carried coasting = run_height_carry(1.0, 40, -1.0 + 2.0 * 40 * kFrame + 0.7);
+  EXPECT_NEAR(coasting.bottom_first, 0.0, 1e-6);
+  EXPECT_NEAR(coasting.bottom_late, 1.3, 1e-6);
+  EXPECT_EQ(coasting.carried, 1u);
+  // AND from a track deleted (after t_kf = 0.7 s) and remembered: 0.87 s on, at its prediction
+  const Carried lost = run_height_carry(1.0, 55, -1.0 + 2.0 * 55 * kFrame);
+  EXPECT_NEAR(lost.bottom_first, 0.0, 1e-6);
+  EXPECT_EQ(lost.carried, 1u);
+  // AND not beyond the gate (1.5 m ahead of its prediction)
+  const Carried far = run_height_carry(1.0, 40, -1.0 + 2.0 * 40 * kFrame + 1.5);
+  EXPECT_NEAR(far.bottom_first, 1.3, 1e-6);
+  EXPECT_EQ(far.carried, 0u);
+  // AND a sliver beside a mover still matched takes its height only with
+  // height_carry_from_matched
+  const Carried beside = run_height_carry(1.0, 40, 0.0, true);
+  EXPECT_NEAR(beside.bottom_first, 1.3, 1e-6);
+  const Carried matched = run_height_carry(1.0, 40, 0.0, true, true);
+  EXPECT_NEAR(matched.bottom_first, 0.0, 1e-6);
+  EXPECT_EQ(matched.carried, 1u);
+}
+
 TEST(PerceptionEstimator, HiddenEdgePositionNoiseKeepsATrackOnABodySeenInPart) {
   // GIVEN a mover at 1 m/s along +y (dynamic after 6 frames) going behind a nearer
   // surface: for frames 16-20 it is seen in part, its leading edge beside that

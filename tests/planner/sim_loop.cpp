@@ -28,7 +28,7 @@
 //   planner_sim_loop SCENARIO.yaml [--config-dir DIR] [--set C.key=value]... [--trace]
 //                    [--pipeline [--truth-velocity | --truth-box | --truth-class | --truth-state |
 //                                 --truth-position | --truth-extent | --truth-height | --truth-width |
-//                                 --truth-height-unknown]
+//                                 --truth-height-unknown | --truth-height-alone | --truth-unknown]
 //                     [--truth-union]
 //                     [--watch ID@T]] [--log FILE.csv]
 //
@@ -53,6 +53,10 @@
 // position and box besides the velocity, --truth-class only the class.
 // --truth-height-unknown (diagnostic, with --pipeline): as --truth-velocity, and the
 // true bottom and top for the reports of class unknown only (new tracks).
+// --truth-unknown (diagnostic, with --pipeline): the true velocity, bottom and top for
+// the reports of class unknown only, the others as estimated.
+// --truth-height-alone (diagnostic, with --pipeline): only the true bottom and top of
+// every reported mover, its velocity as estimated (--truth-height: with the true one).
 // --truth-union (diagnostic, with --pipeline, alone or with the above): each reported
 // mover's box grown to cover its true box too, the position and velocity as estimated.
 // --watch ID@T (diagnostic, with --pipeline): prints, every frame of the 1.5 s before sim
@@ -211,6 +215,8 @@ struct Options {
   bool truth_position = false, truth_height = false, truth_width = false;
   // --truth-height-unknown: the true bottom and top for the unknown-class reports only.
   bool truth_height_unknown = false;
+  // --truth-unknown: the true velocity, bottom and top for the unknown-class reports only.
+  bool truth_unknown_only = false;
   // Diagnostic (with --pipeline, alone or with the above): each reported mover's box
   // grown to cover the nearest mover's true box too (--truth-union), position and
   // velocity as estimated: a bound on what completing the boxes (cut by the view, their
@@ -289,6 +295,10 @@ int main(int argc, char** argv) {
     } else if (a == "--truth-height-unknown") {
       opt.truth_velocity = true;
       opt.truth_height_unknown = true;
+    } else if (a == "--truth-unknown") {
+      opt.truth_velocity = opt.truth_height = opt.truth_unknown_only = true;
+    } else if (a == "--truth-height-alone") {
+      opt.truth_height = true;  // without the true velocity
     } else if (a == "--truth-union") {
       opt.truth_union = true;
     } else if (a == "--truth-position" || a == "--truth-extent" || a == "--truth-height" ||
@@ -703,10 +713,10 @@ int main(int argc, char** argv) {
                 obs_ratios.push_back(along(tr.velocity_obs, *g));
           if (opt.watch_id >= 0 && now > opt.watch_t - 1.5 && now < opt.watch_t + 0.05)
             watch(now, opt.watch_id, simulator, set, perc->tracker());
-          if (opt.truth_velocity || opt.truth_union) {
+          if (opt.truth_velocity || opt.truth_union || opt.truth_height) {
             aided = set;
             for (auto& o : aided.obstacles) {
-              if (o.from_static_map) continue;
+              if (o.from_static_map || (opt.truth_unknown_only && o.cls != ObstacleClass::kUnknown)) continue;
               const sim::ObstacleTruth* best = nullptr;
               double bd = 0.5;
               for (const auto& g : simulator.ground_truth().obstacles) {
@@ -718,8 +728,8 @@ int main(int argc, char** argv) {
                 o.aabb_min = o.aabb_min.cwiseMin(best->aabb_min);
                 o.aabb_max = o.aabb_max.cwiseMax(best->aabb_max);
               }
-              if (!opt.truth_velocity) continue;
-              o.velocity = best->velocity;
+              if (!opt.truth_velocity && !opt.truth_height) continue;
+              if (opt.truth_velocity) o.velocity = best->velocity;
               if (opt.truth_position) {  // horizontally (the height is the box's)
                 const Eigen::Vector3d shift(best->centroid.x() - o.position.x(),
                                             best->centroid.y() - o.position.y(), 0.0);
@@ -1010,6 +1020,10 @@ int main(int argc, char** argv) {
     }
     std::printf(" near_none=%ld near_unknown=%ld near_static=%ld near_dynamic=%ld", near_class[0], near_class[1],
                 near_class[2], near_class[3]);
+    const auto& tc = perc->tracker().counters();
+    std::printf(" tracks_created=%llu tracks_reidentified=%llu heights_carried=%llu",
+                static_cast<unsigned long long>(tc.created), static_cast<unsigned long long>(tc.reidentified),
+                static_cast<unsigned long long>(tc.heights_carried));
   }
   // --trace: the collisions by the escape check: the crosser never in the view; in it,
   // but no escape even from the state at first sight; an escape until some time after
