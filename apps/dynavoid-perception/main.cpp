@@ -34,7 +34,6 @@ constexpr NamedCount kTrackerCounts[] = {
     {"tracks_reidentified", &perception::TrackerCounters::reidentified},
     {"tracks_reid_reversals", &perception::TrackerCounters::reid_reversals},
     {"duplicates_taken_over", &perception::TrackerCounters::duplicates_taken_over},
-    {"heights_carried", &perception::TrackerCounters::heights_carried},
     {"count_change_rejected", &perception::TrackerCounters::count_change_rejected},
     {"maneuvers", &perception::TrackerCounters::maneuvers},
     {"velocity_speed_rejected", &perception::TrackerCounters::speed_rejected},

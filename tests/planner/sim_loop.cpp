@@ -1021,9 +1021,8 @@ int main(int argc, char** argv) {
     std::printf(" near_none=%ld near_unknown=%ld near_static=%ld near_dynamic=%ld", near_class[0], near_class[1],
                 near_class[2], near_class[3]);
     const auto& tc = perc->tracker().counters();
-    std::printf(" tracks_created=%llu tracks_reidentified=%llu heights_carried=%llu",
-                static_cast<unsigned long long>(tc.created), static_cast<unsigned long long>(tc.reidentified),
-                static_cast<unsigned long long>(tc.heights_carried));
+    std::printf(" tracks_created=%llu tracks_reidentified=%llu", static_cast<unsigned long long>(tc.created),
+                static_cast<unsigned long long>(tc.reidentified));
   }
   // --trace: the collisions by the escape check: the crosser never in the view; in it,
   // but no escape even from the state at first sight; an escape until some time after

@@ -102,7 +102,6 @@ Validation PerceptionParams::validate() const {
       require_positive("early_velocity_min_window", early_velocity_min_window),
       require_positive("kf.accel_window", kf.accel_window),
       require_non_negative("size_hold_time", size_hold_time),
-      require_non_negative("height_carry_gate", height_carry_gate),
       require_non_negative("kf.accel_max", kf.accel_max),
       require_non_negative("kf.accel_min_snr", kf.accel_min_snr),
       require_non_negative("kf.accel_max_camera_speed", kf.accel_max_camera_speed),
@@ -194,8 +193,6 @@ void read(runtime::ParamReader& r, PerceptionParams& p) {
   r.get("min_overlap_fraction", p.min_overlap_fraction);
   r.get("max_tracks", p.max_tracks);
   r.get("size_hold_time", p.size_hold_time);
-  r.get("height_carry_gate", p.height_carry_gate);
-  r.get("height_carry_from_matched", p.height_carry_from_matched);
   {
     auto c = r.child("kf");
     c.get("q_diag", p.kf.q_diag);

@@ -532,60 +532,14 @@ void Tracker::update(TimeS t, const std::vector<ClusterObservation>& clusters) {
     if (c.observable) tr.push(sample_of(t, c));
     set_observation(tr, c, c.position);
     hold_extent(tr, t, p_.size_hold_time);
-    carry_height(tr, c, t);
     tracks_.push_back(tr);
     ++counters_.created;
   }
 }
 
-namespace {
-// The height range (absolute z) tr reports: its held extent's, else its last cluster's.
-std::pair<double, double> held_height(const Track& tr) {
-  double lo = tr.position.z() + tr.aabb_min_offset.z(), hi = tr.position.z() + tr.aabb_max_offset.z();
-  if (tr.extent_key == INT64_MIN) return {lo, hi};
-  for (const auto& b : tr.extent) {
-    if (b.key == INT64_MIN || b.key <= tr.extent_key - Track::kExtentBins) continue;
-    lo = std::min(lo, b.z_lo);
-    hi = std::max(hi, b.z_hi);
-  }
-  return {lo, hi};
-}
-}  // namespace
-
-void Tracker::carry_height(Track& tr, const ClusterObservation& c, TimeS t) {
-  if (p_.height_carry_gate <= 0 || p_.size_hold_time <= 0 || tr.cls != ObstacleClass::kUnknown)
-    return;
-  // The nearest (horizontally: a sliver's or a torso's centre is not at the body's
-  // mid-height) coasting or lost dynamic track, by its prediction to t or its last
-  // observation.
-  const Track* donor = nullptr;
-  double best2 = p_.height_carry_gate * p_.height_carry_gate;
-  const auto consider = [&](const Track& d) {
-    if (d.cls != ObstacleClass::kDynamic) return;
-    const Eigen::Vector3d pred = d.kf.position() + d.kf.velocity() * (t - d.t_filter);
-    const double d2 = std::min((c.position - pred).head<2>().squaredNorm(),
-                               (c.position - d.last_observed).head<2>().squaredNorm());
-    if (d2 < best2) {
-      best2 = d2;
-      donor = &d;
-    }
-  };
-  for (const auto& d : tracks_)
-    if (d.cluster < 0 || p_.height_carry_from_matched) consider(d);
-  for (const auto& d : lost_) consider(d);
-  if (donor == nullptr) return;
-  // Into the bin just held at t: it is kept for size_hold_time, as a cluster of its own.
-  const auto [lo, hi] = held_height(*donor);
-  auto& b = tr.extent[static_cast<std::size_t>(
-      ((tr.extent_key % Track::kExtentBins) + Track::kExtentBins) % Track::kExtentBins)];
-  b.z_lo = std::min(b.z_lo, lo);
-  b.z_hi = std::max(b.z_hi, hi);
-  ++counters_.heights_carried;
-}
-
 void Tracker::remember_lost(const Track& tr) {
-  if (tr.cls != ObstacleClass::kDynamic ||
-      ((p_.reid_max_feature_distance <= 0 || !p_.use_feature_vector) && p_.height_carry_gate <= 0))
+  if (p_.reid_max_feature_distance <= 0 || !p_.use_feature_vector ||
+      tr.cls != ObstacleClass::kDynamic)
     return;
   if (lost_.size() >= static_cast<std::size_t>(Track::kHistory)) lost_.erase(lost_.begin());
   lost_.push_back(tr);  // t_filter: the time its prediction refers to (the loss)

@@ -198,17 +198,6 @@ struct PerceptionParams {
   /// legs and head) and the box shrinks just when the planner needs it (extension).
   /// 0 = the current cluster's box.
   double size_hold_time = 2.0;
-  /// A new track whose cluster lies within this (m) of a dynamic track's prediction
-  /// or last observation, one coasting this frame or lost less than reid_time ago,
-  /// holds that track's height range (its held extent's bottom and top) for
-  /// size_hold_time as its own (extension): a body that comes back into view, or
-  /// out from behind another, as a sliver at the border or with its legs cut off
-  /// by the view is as tall as it was. Its class, velocity and horizontal extent are
-  /// its own. 0 = off (the new track's height is its cluster's).
-  double height_carry_gate = 0.0;
-  /// height_carry_gate from a dynamic track matched this frame too (a body split into
-  /// two clusters, or one beside another); false: coasting and lost ones only.
-  bool height_carry_from_matched = false;
   /// A track not yet classified (kUnknown) whose last velocity observation was moving
   /// reports its filter velocity while dynamic_confirm counts (extension): the planner
   /// can act on a mover before it is confirmed. Its class stays unknown. false: zero.

@@ -101,7 +101,6 @@ struct TrackerCounters {
   std::uint64_t deleted_seen_through = 0;  ///< coasting tracks deleted by coast_clear_misses
   std::uint64_t reidentified = 0;       ///< clusters that continued a lost dynamic track
   std::uint64_t reid_reversals = 0;     ///< ... of which came back turned round (reid_reversal)
-  std::uint64_t heights_carried = 0;  ///< new tracks that took a lost or coasting track's height range (height_carry_gate)
   std::uint64_t duplicates_taken_over = 0;  ///< new tracks replaced by the dynamic track they split from (reid_duplicate_color_distance)
   std::uint64_t edge_observations = 0;  ///< velocity observations across the view from a free edge
   std::uint64_t shape_observations = 0;  ///< velocity observations from the shape registration (shape.velocity)
@@ -212,11 +211,7 @@ class Tracker {
   /// brake against the filter's velocity (kf.coast_brake, while the camera is slow),
   /// dropped once the filter is at rest or the camera is not slow.
   Eigen::Vector3d control_input(Track& tr, double dt) const;
-  /// height_carry_gate: new track tr (its cluster c just held at t) takes the height
-  /// range of the nearest coasting or lost dynamic track within the gate.
-  void carry_height(Track& tr, const ClusterObservation& c, TimeS t);
-  /// Keeps a deleted dynamic track for re-identification (reid_max_feature_distance)
-  /// and height_carry_gate.
+  /// Keeps a deleted dynamic track for re-identification (reid_max_feature_distance).
   void remember_lost(const Track& tr);
   /// reid_reversal: the velocity (and with reid_reversal_accel the acceleration) of
   /// dynamic track tr seen again at `seen` after a gap in which its way opposes its
