@@ -46,6 +46,7 @@ TEST(PlannerParams, InvalidValuesNameTheKey) {
       {[](PlannerParams& p) { p.look_rate = 0; }, "look_rate"},
       {[](PlannerParams& p) { p.look_min_blind_s = std::nan(""); }, "look_min_blind_s"},
       {[](PlannerParams& p) { p.previous_choice_weight = -0.5; }, "previous_choice_weight"},
+      {[](PlannerParams& p) { p.vertical_cost_weight = 0.0; }, "vertical_cost_weight"},
   };
   for (const Case& c : cases) {
     PlannerParams p;

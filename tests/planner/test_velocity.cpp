@@ -218,6 +218,43 @@ TEST(PlannerVelocity, AltitudeBandRejectsProposalsThatLeaveIt) {
   EXPECT_GT(std::abs(r2.v_des.y()), 0.3);
 }
 
+TEST(PlannerVelocity, VerticalCostWeightPrefersTheWayRound) {
+  // GIVEN a box ahead (inflated by r_safe 0.3: y -0.9-0.9, z 0.7-2.3) and the vehicle
+  // 0.4 m under its top, 0.9 m from either side: over the top is the cheapest way
+  PlannerParams params;
+  params.evasive_when_avoiding = false;
+  params.max_lag_iterations = 0;
+  params.vertical_cost_weight = 1.0;
+  std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.6, 0.5))};
+  VelocityPlanner iso(params);
+  const auto r1 = iso.plan(input(obs, Vector3d(0, 0, 1.9)));
+  ASSERT_TRUE(r1.safe);
+  EXPECT_GT(r1.v_des.z(), 0.1);
+  EXPECT_NEAR(r1.v_des.y(), 0, 1e-9);
+  // WHEN a change of the vertical velocity counts three times
+  params.vertical_cost_weight = 3.0;
+  VelocityPlanner round(params);
+  const auto r3 = round.plan(input(obs, Vector3d(0, 0, 1.9)));
+  // THEN the vehicle goes round a side, nearly level (the side plane leans: the apex is
+  // above the box's centre)
+  ASSERT_TRUE(r3.safe);
+  EXPECT_GT(std::abs(r3.v_des.y()), 0.1);
+  EXPECT_LT(std::abs(r3.v_des.z()), 0.05);
+  // AND at 0.5 (the default) a box whose inflated top is 0.85 m above the vehicle and
+  // sides 0.7 m beside it, passed by a side at 1, is passed over (under it would leave
+  // the altitude band)
+  params.vertical_cost_weight = 0.5;
+  const std::vector<PlannerObstacle> tall{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 0.55))};
+  VelocityPlanner side(params);
+  params.vertical_cost_weight = 1.0;
+  VelocityPlanner paper(params);
+  const auto rp = paper.plan(input(tall)), rh = side.plan(input(tall));
+  ASSERT_TRUE(rp.safe && rh.safe);
+  EXPECT_NEAR(rp.v_des.z(), 0, 1e-9);
+  EXPECT_GT(rh.v_des.z(), 0.3);
+  EXPECT_NEAR(rh.v_des.y(), 0, 1e-9);
+}
+
 TEST(PlannerVelocity, EscapeMayLeaveByAnotherNearFace) {
   // GIVEN the vehicle inside the inflated box of a crosser moving +y at 3.2 m/s, 0.15 m
   // from the +y face (ahead of the crosser) and 0.25 m from the +x face; box inflated by
@@ -350,6 +387,7 @@ TEST(PlannerVelocity, VelocityMarginKeepsClearOfAMoverWhoseVelocityIsUncertain) 
   params.evasive_when_avoiding = false;  // the paper's selection (the extension: EvasiveCheck*)
   params.max_lag_iterations = 0;
   params.transition_check = false;
+  params.vertical_cost_weight = 1.0;  // the paper's isotropic cost (with 0.5 the top is the cheaper way)
   VelocityPlanner vp(params);
   std::vector<PlannerObstacle> obs{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 1.1), Vector3d(0, 1e-9, 0))};
   const auto exact = vp.plan(input(obs));

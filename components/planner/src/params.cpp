@@ -45,6 +45,7 @@ Validation PlannerParams::validate() const {
           require_positive("look_rate", look_rate),
           require_non_negative("look_min_blind_s", look_min_blind_s),
           require_range("previous_choice_weight", previous_choice_weight, 0.0, 10.0),
+          require_range("vertical_cost_weight", vertical_cost_weight, 0.1, 10.0),
           require_non_negative("dynamic_margin_m", dynamic_margin_m),
           require_range("velocity_margin_sigmas", velocity_margin_sigmas, 0.0, 10.0),
           require_range("velocity_margin_max", velocity_margin_max, 0.0, 10.0),
@@ -122,6 +123,7 @@ void read(runtime::ParamReader& r, PlannerParams& p) {
   r.get("proposals_from_current", p.proposals_from_current);
   r.get("current_velocity_weight", p.current_velocity_weight);
   r.get("previous_choice_weight", p.previous_choice_weight);
+  r.get("vertical_cost_weight", p.vertical_cost_weight);
   r.get("escape_hold_yaw", p.escape_hold_yaw);
   r.get("yaw_min_speed", p.yaw_min_speed);
   r.get("view_half_angle_deg", p.view_half_angle_deg);

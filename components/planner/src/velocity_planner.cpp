@@ -140,9 +140,10 @@ bool VelocityPlanner::in_band(const MotionPrimitive& tr, const Eigen::Vector3d& 
 }
 
 double VelocityPlanner::candidate_cost(const Eigen::Vector3d& v) const {
-  const double w = params_.current_velocity_weight;
-  double cost = w * (v - v_cur_).norm() + (1 - w) * (v - v_prime_).norm();
-  if (use_last_) cost += params_.previous_choice_weight * (v - v_last_).norm();
+  const double w = params_.current_velocity_weight, kz = params_.vertical_cost_weight;
+  const auto dist = [kz](const Eigen::Vector3d& d) { return std::hypot(d.x(), d.y(), kz * d.z()); };
+  double cost = w * dist(v - v_cur_) + (1 - w) * dist(v - v_prime_);
+  if (use_last_) cost += params_.previous_choice_weight * dist(v - v_last_);
   return cost;
 }
 

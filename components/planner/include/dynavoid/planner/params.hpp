@@ -121,6 +121,11 @@ struct PlannerParams {
   /// v'_des and v̂_n are, so that the choice does not jump between sides as the
   /// estimates move from frame to frame. 0: off (the paper).
   double previous_choice_weight = 2.0;
+  /// The vertical part of those distances counts this many times (extension): under 1 a
+  /// way over a mover is preferred to one round it (a crowd of walkers is crossed over
+  /// their heads; 3, ways round first, tripled crossing-20's collisions). 1: isotropic
+  /// (the paper).
+  double vertical_cost_weight = 0.5;
   /// While escaping from static boxes only (inside their inflation, none a mover's) the
   /// heading is held instead of turned toward v_des (extension): the camera stays on the
   /// box, and a short back-off does not turn it round (then blind, and a look) for
