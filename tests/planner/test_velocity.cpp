@@ -218,7 +218,7 @@ TEST(PlannerVelocity, AltitudeBandRejectsProposalsThatLeaveIt) {
   EXPECT_GT(std::abs(r2.v_des.y()), 0.3);
 }
 
-TEST(PlannerVelocity, VerticalCostWeightPrefersTheWayRound) {
+TEST(PlannerVelocity, VerticalCostWeightTradesTheWayOverForTheWayRound) {
   // GIVEN a box ahead (inflated by r_safe 0.3: y -0.9-0.9, z 0.7-2.3) and the vehicle
   // 0.4 m under its top, 0.9 m from either side: over the top is the cheapest way
   PlannerParams params;
