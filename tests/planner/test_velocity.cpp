@@ -245,10 +245,10 @@ TEST(PlannerVelocity, VerticalCostWeightTradesTheWayOverForTheWayRound) {
   // the altitude band)
   params.vertical_cost_weight = 0.5;
   const std::vector<PlannerObstacle> tall{box(Vector3d(5, 0, 1.5), Vector3d(0.5, 0.4, 0.55))};
-  VelocityPlanner side(params);
+  VelocityPlanner over(params);
   params.vertical_cost_weight = 1.0;
   VelocityPlanner paper(params);
-  const auto rp = paper.plan(input(tall)), rh = side.plan(input(tall));
+  const auto rp = paper.plan(input(tall)), rh = over.plan(input(tall));
   ASSERT_TRUE(rp.safe && rh.safe);
   EXPECT_NEAR(rp.v_des.z(), 0, 1e-9);
   EXPECT_GT(rh.v_des.z(), 0.3);
