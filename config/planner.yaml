@@ -33,7 +33,7 @@ previous_choice_weight: 2.0   # candidate cost + this |v - v_des of the previous
                               # seeds 501-620 0.717 -> 0.550 collisions a world (-0.17 +- 0.12), held out 141-260 0.708 -> 0.583 (-0.13 +- 0.09), v_mean -0.04 m/s (with escape_hold_yaw)
 vertical_cost_weight: 0.5    # the vertical part of those distances (candidate cost) counts this many times (extension): ways over a mover before ways round it; 1: isotropic (the paper).
                               # crossing-20 pipeline (scripts/compare.py flights, paired against 1): seeds 2001-2240 0.321 -> 0.225 collisions a world (-0.096 +- 0.047),
-                              # held out 2241-2360 0.325 -> 0.267 (-0.058 +- 0.062), v_mean -0.03 m/s; 3 (ways round first): 0.963 (+0.642 +- 0.068, 2001-2240)
+                              # held out 2241-2360 0.325 -> 0.267 (-0.058 +- 0.062), v_mean -0.03 m/s; 3 (ways round first): 0.963 (+0.642 +- 0.068, 2001-2240); 0.25: 0.279 against 0.5's 0.225 (+0.054 +- 0.045, 2001-2240)
 escape_hold_yaw: true         # while escaping static boxes only, the heading is held, not turned toward v_des (extension): system-demo (pipeline, seeds 1-10) v_mean 1.74 -> 2.04 with previous_choice_weight 2
 second_level_proposals: true  # also project a proposal onto the first other pyramid it violates
 transition_check: true      # also check the transition (eq. 16-17, the way while the velocity changes) against the kept boxes moved on at their velocities; a candidate cutting through one is passed over for one that does not, else the one whose contact comes latest (extension). crossing-20 oracle (planner_sim_loop, seeds 101-220 / 221-340): 0.23 / 0.26 collisions a world against 0.38 / 0.38 without
