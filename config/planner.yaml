@@ -19,7 +19,7 @@ obstacles_timeout_s: 0.5    # s, now - obstacles stamp beyond this: stale, brake
 state_timeout_s: 0.2        # s, now - vehicle state stamp beyond this: stale, brake to hover
 goal_tolerance: 0.3         # m, goal reached (hover) within this distance
 approach_decel: 3.0         # m/s^2, |v'_des| <= sqrt(2 approach_decel d_goal) near the goal; 0 disables
-escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside (1.5: 0.362 collisions a world against 0.321, +0.042 +- 0.045, seeds 2001-2240)
+escape_speed: 1.0           # m/s, relative speed out of an inflated box the vehicle is inside (1.5: 0.362 collisions a world against 0.321, +0.042 +- 0.045, seeds 2001-2240; at vertical_cost_weight 0.5: 0.246 against 0.225, +0.021 +- 0.038)
 escape_faces: 4              # an escape may leave by any of the 4 nearest faces no deeper than 2x the least + 0.1 m (1: least penetration only); 4 halved the unfinished crossing-20 runs (16 -> 8 of 40)
 z_min: 0.6                  # m, altitude band: proposals whose transition (eq. 16-17) or horizon goes below are rejected
 z_max: 1.0e9                # m, ... above (extension; no ceiling by default: 3.0 gave more collisions in crossing-20)
@@ -43,7 +43,8 @@ evasive_check: false        # while escaping (inside an inflated box), the chose
                             # inflated boxes moved on at their velocities; when it comes closer than evasive_clearance_m (or deeper into the box it is in), the
                             # cheapest candidate whose way keeps that clearance instead (the proposals, 26 directions at v_max and v_max / 2, hovering), else the
                             # one with the most (extension). Off: crossing-20 pipeline flights 0.583 -> 0.550 collisions a world on seeds 2001-2240
-                            # (-0.033 +- 0.054), 0.675 -> 0.517 on 1001-1120 (a high draw), oracle +0.002 +- 0.005 over 1,200 worlds: not shown to help
+                            # (-0.033 +- 0.054), 0.675 -> 0.517 on 1001-1120 (a high draw), oracle +0.002 +- 0.005 over 1,200 worlds: not shown to help;
+                            # at vertical_cost_weight 0.5 on: 0.242 against 0.225 (+0.017 +- 0.017, 2001-2240)
 evasive_when_avoiding: true # the same check of the chosen way on avoiding steps (outside every inflated box), against every kept box and the dropped
                             # ones, with no clearance asked beyond the box: a way that enters one is replaced by the cheapest that does not (extension).
                             # crossing-20: oracle 0.090 -> 0.054 collisions a world (seeds 1001-2200, -0.036 +- 0.009), pipeline 0.583 -> 0.358 (2001-2240,
