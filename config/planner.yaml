@@ -45,14 +45,14 @@ evasive_check: false        # while escaping (inside an inflated box), the chose
                             # one with the most (extension). Off: crossing-20 pipeline flights 0.583 -> 0.550 collisions a world on seeds 2001-2240
                             # (-0.033 +- 0.054), 0.675 -> 0.517 on 1001-1120 (a high draw), oracle +0.002 +- 0.005 over 1,200 worlds: not shown to help;
                             # at vertical_cost_weight 0.5 on: 0.242 against 0.225 (+0.017 +- 0.017, 2001-2240)
-evasive_when_avoiding: true # the same check of the chosen way on avoiding steps (outside every inflated box), against every kept box and the dropped
+evasive_when_avoiding: true # the same check of the chosen way on avoiding steps (outside every inflated box; and escaping ones while evasive_check is off), against every kept box and the dropped
                             # ones, with no clearance asked beyond the box: a way that enters one is replaced by the cheapest that does not (extension).
                             # crossing-20: oracle 0.090 -> 0.054 collisions a world (seeds 1001-2200, -0.036 +- 0.009), pipeline 0.583 -> 0.358 (2001-2240,
                             # -0.225 +- 0.063), v_mean -0.03 m/s; false: off
 evasive_when_no_safe: true  # the same check of the brake when no velocity is safe (toward the nearest obstacle's velocity): a way into a box is
                             # replaced by the cheapest that is not, as the brake's target (extension). crossing-20: oracle 0.054 -> 0.050 collisions
                             # a world (seeds 1001-2200, -0.004 +- 0.002), pipeline 0.358 -> 0.333 (2001-2240, -0.025 +- 0.018); false: the paper's brake
-evasive_horizon_s: 1.5      # s
+evasive_horizon_s: 1.5      # s (1.0: 0.312 collisions a world against 0.225, +0.087 +- 0.046, seeds 2001-2240; 2.0: 0.421 against 0.358 at earlier defaults)
 evasive_clearance_m: 0.1    # m, to the inflated boxes (r_safe, and the dynamic margin for perceived movers)
 evasive_dt: 0.05            # s, sampling step of the way
 yaw_min_speed: 0.5          # m/s, below this horizontal |v_des| the heading is held
@@ -60,7 +60,7 @@ view_half_angle_deg: 42.6   # deg, half the camera hfov: heading farther than th
 blind_speed: 0.15           # m/s, |v'_des| cap while blind (turning after a waypoint) (extension); 0: off. Turning nearly in place keeps the vehicle out of the crossers' band until its camera faces the way. crossing-20 oracle at v_max 3.5 (planner_sim_loop, seeds 101-220): 0.32 collisions a world; 0.25: 0.28; 0.1: 0.23 but v_mean 2.24; at v_max 3.0: 0.5 gave 0.73 (v_mean 2.25), 0.25 0.42 (2.20), 0.1 0.33 (2.06)
 look_deg: 30.0              # deg, after a blind turn (a turnaround) the heading goes on past the way by this, on in the turn's commanded direction, and back, at the blind speed (extension); 0: off.
                             # crossing-20 pipeline (scripts/compare.py flights, paired): seeds 501-620 0.925 -> 0.717 collisions a world (-0.21 +- 0.12),
-                            # held out 141-260 0.958 -> 0.708 (-0.25 +- 0.12), v_mean -0.16 m/s; oracle (seeds 101-220) 0.325 -> 0.117, v_mean 2.31 -> 2.13
+                            # held out 141-260 0.958 -> 0.708 (-0.25 +- 0.12), v_mean -0.16 m/s; oracle (seeds 101-220) 0.325 -> 0.117, v_mean 2.31 -> 2.13; 45 at vertical_cost_weight 0.5: 0.267 against 0.225 (+0.042 +- 0.046, seeds 2001-2240)
 look_rate: 1.0              # rad/s, of that look (under the bridge's max_yaw_rate, 1.2)
 look_min_blind_s: 1.0       # s, blind turns shorter than this are no turnaround
 yaw_scan_deg: 20            # deg, heading sweep about v_des while moving (extension); 0: camera along v_des. crossing-20 oracle (planner_sim_loop, seeds 221-340): 0.54 collisions a world against 1.39 without

@@ -90,9 +90,10 @@ struct PlannerParams {
   /// (the default: crossing-20 flights -0.03 +- 0.05 collisions a world on fresh seeds,
   /// the oracle +0.002 +- 0.005 over 1,200 worlds; planner README).
   bool evasive_check = false;
-  /// The same check on avoiding steps (a proposal chosen, the vehicle outside every
-  /// inflated box; with or without dropped obstacles), against every box, dropped ones
-  /// too, with no clearance asked beyond the box (the proposals lie on the pyramids,
+  /// The same check on every step a proposal is chosen: avoiding (the vehicle outside
+  /// every inflated box; with or without dropped obstacles) and, while evasive_check is
+  /// off, escaping (a way no deeper into the box the vehicle is in is enough); against
+  /// every box, dropped ones too, with no clearance asked beyond the box (the proposals lie on the pyramids,
   /// tangent to their boxes): a choice whose way enters a box is replaced by the
   /// cheapest candidate whose way does not, else the one whose way goes least deep.
   /// Independent of evasive_check. crossing-20 (paired, 2026-12-23): oracle 0.090 ->

@@ -103,8 +103,9 @@ struct VelocityPlanResult {
 ///     on at its velocity; below evasive_clearance_m the cheapest candidate whose way
 ///     has that clearance is taken instead (the selection's candidates, 26 directions at
 ///     v_max and v_max / 2, hovering), else the one whose way has the most. With
-///     evasive_when_avoiding (on by default) the same on avoiding steps, against every
-///     box, dropped ones too, asking only that the way stay out of them; with
+///     evasive_when_avoiding (on by default) the same on avoiding steps, and on
+///     escaping ones while evasive_check is off, against every box, dropped ones too,
+///     asking only that the way stay out of them (no deeper into the one it is in); with
 ///     evasive_when_no_safe (on by default) the same for the no-safe brake's target.
 /// Allocation: buffers are members, reserved once and reused.
 class VelocityPlanner {
