@@ -93,12 +93,13 @@ struct PlannerParams {
   /// The same check on every step a proposal is chosen: avoiding (the vehicle outside
   /// every inflated box; with or without dropped obstacles) and, while evasive_check is
   /// off, escaping (a way no deeper into the box the vehicle is in is enough); against
-  /// every box, dropped ones too, with no clearance asked beyond the box (the proposals lie on the pyramids,
-  /// tangent to their boxes): a choice whose way enters a box is replaced by the
-  /// cheapest candidate whose way does not, else the one whose way goes least deep.
-  /// Independent of evasive_check. crossing-20 (paired, 2026-12-23): oracle 0.090 ->
-  /// 0.054 collisions a world over 1,200 worlds (-0.036 +- 0.009), full pipeline 0.583
-  /// -> 0.358 on fresh seeds 2001-2240 (-0.225 +- 0.063); false: off.
+  /// every box, dropped ones too, with no clearance asked beyond the box (the
+  /// proposals lie on the pyramids, tangent to their boxes): a choice whose way enters
+  /// a box is replaced by the cheapest candidate whose way does not, else the one whose
+  /// way goes least deep. On avoiding steps independent of evasive_check. crossing-20
+  /// (paired, 2026-12-23): oracle 0.090 -> 0.054 collisions a world over 1,200 worlds
+  /// (-0.036 +- 0.009), full pipeline 0.583 -> 0.358 on fresh seeds 2001-2240 (-0.225 +-
+  /// 0.063); false: off.
   bool evasive_when_avoiding = true;
   /// The same check when no candidate is safe (kNoSafeVelocity): the brake toward the
   /// nearest obstacle's velocity is the choice checked, and the cheapest candidate whose
