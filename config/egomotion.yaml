@@ -9,7 +9,7 @@ compensation: true      # eq. 8 ego-motion compensation (false: newest state's p
 # rpy_deg = [roll, pitch, yaw] about body x, y, z, R = Rz*Ry*Rx; positive pitch tilts DOWN.
 mount:
   xyz: [0.1, 0.0, 0.0]  # m
-  rpy_deg: [0.0, 0.0, 0.0]
+  rpy_deg: [0.0, 0.0, 0.0]  # level: crossing-20 (seeds 2001-2240) flew 0.225 collisions a world level, 0.225 pitched up 10, 0.383 up 20, 0.421 down 10
 # --- node only (dynavoid-egomotion) ---
 # The depth camera the clouds come from (PointCloud carries no intrinsics); copied
 # into every WorldCloud. fx = (width/2)/tan(hfov/2), fy = (height/2)/tan(vfov/2),

@@ -76,6 +76,7 @@ velocity_margin_sigmas: 2.0  # (3: 0.317 collisions a world against 0.321, -0.00
 velocity_margin_max: 1.0    # m/s, bound on that radius (a new track's filter has s.d. up to 1 m/s)
 unknown_velocity_margin: false  # the same disc for an unknown obstacle reported without a velocity (a track not yet measured), outside the
                             # static map: a thing first seen is not known to stand still (extension); off: such an obstacle is static, no margin
+                            # (on: 0.342 against 0.358, seeds 2001-2240; at vertical_cost_weight 0.5 0.250 against 0.225, +0.025 +- 0.044, unsafe steps +3 a world)
 obstacle_memory_s: 2.0      # s, dynamic obstacles that drop out of the input stay this long, moved on at their velocity (extension, planner::Session; 0: off): 60 seeds 5.8 collisions a run against 6.4
 waypoint_margin_m: 0.0      # m, a waypoint is reached (next one taken, or the hover at the last) once the estimate is this much inside the mission tolerance, which the sim and the evaluator judge on the true position (at most half of it); 0: at the tolerance.
                             # 0.05: crossing-20 pipeline (scripts/compare.py flights, seeds 501-620) 0.433 -> 0.600 collisions a world (+0.17 +- 0.09), v_mean -0.06 m/s
